@@ -1,0 +1,1 @@
+# bench: see the issue that builds it

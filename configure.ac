@@ -1,0 +1,80 @@
+AC_PREREQ([2.69])
+AC_INIT([sand], [0.1.0], [], [sand])
+AC_CONFIG_SRCDIR([src/sand.h])
+AC_CONFIG_AUX_DIR([build-aux])
+AC_CONFIG_MACRO_DIR([m4])
+AC_CONFIG_HEADERS([config.h])
+AC_REQUIRE_AUX_FILE([tap-driver.sh])
+AM_INIT_AUTOMAKE([foreign subdir-objects -Wall -Werror parallel-tests color-tests])
+AM_SILENT_RULES([yes])
+
+AC_PROG_CC
+AC_USE_SYSTEM_EXTENSIONS
+AM_PROG_AR
+AC_PROG_AWK
+AC_PROG_RANLIB
+
+AC_SEARCH_LIBS([sqrt], [m])
+
+# GSL: quadrature, root finding, least squares.
+PKG_CHECK_MODULES([GSL], [gsl >= 2.5], [],
+  [AC_MSG_ERROR([GSL not found: install the Debian package libgsl-dev])])
+
+# libconfig: scene files.
+PKG_CHECK_MODULES([LIBCONFIG], [libconfig >= 1.5], [],
+  [AC_MSG_ERROR([libconfig not found: install the Debian package libconfig-dev])])
+
+# SUNDIALS CVODE 6.x or newer: Debian ships no pkg-config file.
+sand_save_LIBS=$LIBS
+AC_CHECK_HEADER([cvode/cvode.h], [],
+  [AC_MSG_ERROR([SUNDIALS CVODE headers not found: install the Debian package libsundials-dev])])
+AC_CHECK_HEADER([nvector/nvector_serial.h], [],
+  [AC_MSG_ERROR([SUNDIALS serial N_Vector header not found: install libsundials-dev])])
+AC_MSG_CHECKING([for SUNDIALS version 6 or newer])
+AC_COMPILE_IFELSE([AC_LANG_PROGRAM([[#include <sundials/sundials_config.h>
+#if SUNDIALS_VERSION_MAJOR < 6
+#error too old
+#endif]], [])],
+  [AC_MSG_RESULT([yes])],
+  [AC_MSG_RESULT([no]); AC_MSG_ERROR([SUNDIALS 6.0 or newer is required: install libsundials-dev from Debian 12 or later])])
+LIBS=
+AC_SEARCH_LIBS([CVodeCreate], [sundials_cvode], [],
+  [AC_MSG_ERROR([libsundials_cvode not found: install the Debian package libsundials-dev])], [-lm])
+AC_SEARCH_LIBS([N_VNew_Serial], [sundials_nvecserial], [],
+  [AC_MSG_ERROR([libsundials_nvecserial not found: install the Debian package libsundials-dev])], [-lm])
+AC_SEARCH_LIBS([SUNDenseMatrix], [sundials_sunmatrixdense], [],
+  [AC_MSG_ERROR([libsundials_sunmatrixdense not found: install libsundials-dev])], [-lm])
+AC_SEARCH_LIBS([SUNLinSol_Dense], [sundials_sunlinsoldense], [],
+  [AC_MSG_ERROR([libsundials_sunlinsoldense not found: install libsundials-dev])], [-lm])
+SUNDIALS_LIBS=$LIBS
+AC_SUBST([SUNDIALS_LIBS])
+LIBS=$sand_save_LIBS
+
+# Python with matplotlib, for the report only.
+AC_ARG_VAR([PYTHON], [Python interpreter that imports matplotlib (reports)])
+AC_CACHE_CHECK([for a Python that imports matplotlib], [ac_cv_path_PYTHON],
+  [AC_PATH_PROGS_FEATURE_CHECK([PYTHON], [python3 python],
+    [$ac_path_PYTHON -c 'import matplotlib, numpy' >/dev/null 2>&1 &&
+       ac_cv_path_PYTHON=$ac_path_PYTHON ac_path_PYTHON_found=:],
+    [ac_cv_path_PYTHON=no], [/usr/bin$PATH_SEPARATOR$PATH])])
+PYTHON=$ac_cv_path_PYTHON
+AS_IF([test "x$PYTHON" = xno],
+  [AC_MSG_WARN([no Python with matplotlib and numpy: 'make report' will not work; install python3-matplotlib python3-numpy])
+   PYTHON=false])
+AM_CONDITIONAL([HAVE_PYTHON_MPL], [test "x$PYTHON" != xfalse])
+
+# LAMMPS, for the benchmark comparison only.
+AC_PATH_PROGS([LMP], [lmp lmp_serial], [no])
+
+AC_ARG_ENABLE([sanitize],
+  [AS_HELP_STRING([--enable-sanitize], [build with -fsanitize=address,undefined])],
+  [], [enable_sanitize=no])
+AS_IF([test "x$enable_sanitize" = xyes],
+  [SAND_CFLAGS_SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all"])
+AC_SUBST([SAND_CFLAGS_SAN])
+
+WARN_CFLAGS="-Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes"
+AC_SUBST([WARN_CFLAGS])
+
+AC_CONFIG_FILES([Makefile])
+AC_OUTPUT

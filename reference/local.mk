@@ -1,0 +1,1 @@
+# reference: see the issue that builds it

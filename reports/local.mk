@@ -1,0 +1,1 @@
+# reports: see the issue that builds it

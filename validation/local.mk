@@ -1,0 +1,1 @@
+# validation: see the issue that builds it
