@@ -22,6 +22,7 @@ TESTS =
 EXTRA_DIST = bootstrap README.md
 CLEANFILES =
 BENCH =
+EXTRA_PROGRAMS =
 
 include src/local.mk
 include reference/local.mk

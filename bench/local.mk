@@ -1,1 +1,7 @@
-# bench: see the issue that builds it
+# `make bench`: speed measurements (never timed tests). Each part adds its
+# benchmark programs to EXTRA_PROGRAMS and BENCH, and scripts to BENCH_SCRIPTS.
+BENCH_SCRIPTS =
+.PHONY: bench
+bench: all $(BENCH)
+	@set -e; for b in $(BENCH); do echo "== $$b"; ./$$b; done; \
+	for s in $(BENCH_SCRIPTS); do echo "== $$s"; top_srcdir='$(top_srcdir)' top_builddir='$(top_builddir)' LMP='$(LMP)' PYTHON='$(PYTHON)' $(SHELL) $(top_srcdir)/$$s; done

@@ -1,7 +1,16 @@
 lib_LIBRARIES += src/libsand.a
 include_HEADERS += src/sand.h
-src_libsand_a_SOURCES = \
-	src/error.c \
-	src/material.c \
-	src/jkr.c \
-	src/plastic.c
+
+# Foundation: materials, the JKR law, asperities.
+SAND_FOUNDATION_SRC = src/error.c src/material.c src/jkr.c src/plastic.c
+# Simulation engine.
+SAND_SIM_SRC =
+# Scene builders.
+SAND_BUILD_SRC =
+# Scenes and outputs.
+SAND_SCENE_SRC =
+
+src_libsand_a_SOURCES = $(SAND_FOUNDATION_SRC) $(SAND_SIM_SRC) \
+	$(SAND_BUILD_SRC) $(SAND_SCENE_SRC)
+
+# The sand command (main.c) is added by the scenes part.

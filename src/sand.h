@@ -163,6 +163,19 @@ double sand_asperity_area_fraction(double h_asp, double r_asp);
 int sand_pair_vcrit_asperity(const sand_pair *p, double h_asp, double yield,
                              double *v);
 
+/* ================================================================== */
+/* Simulation: grains, contacts, walls, channels, integrator, events   */
+/* (sim.c, contact.c, integrate.c, cells.c).                           */
+/* == end simulation == */
+
+/* ================================================================== */
+/* Scene builders (build.c): geometry only, as arrays of positions.    */
+/* == end builders == */
+
+/* ================================================================== */
+/* Scenes and outputs (scene.c, output.c).                             */
+/* == end scenes == */
+
 /* The package version string. */
 const char *sand_version(void);
 

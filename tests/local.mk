@@ -1,1 +1,15 @@
+# TAP unit tests: one test-*.c per src/ module.
 noinst_HEADERS += tests/tap.h
+TAP_LDADD = src/libsand.a $(GSL_LIBS) -lm
+
+check_PROGRAMS += tests/test-material tests/test-jkr tests/test-plastic
+tests_test_material_LDADD = $(TAP_LDADD)
+tests_test_jkr_LDADD = $(TAP_LDADD)
+tests_test_plastic_LDADD = $(TAP_LDADD)
+TESTS += tests/test-material tests/test-jkr tests/test-plastic
+
+# Simulation tests (sim part) go below this line.
+
+# Builder tests go below this line.
+
+# Scene and output tests go below this line.
