@@ -170,6 +170,94 @@ int sand_pair_vcrit_asperity(const sand_pair *p, double h_asp, double yield,
 
 /* ================================================================== */
 /* Scene builders (build.c): geometry only, as arrays of positions.    */
+/* No velocities, no contacts: the simulation takes the positions.      */
+
+/* Pseudo-random numbers for every builder (build_rng.c), independent
+ * of libc: xoshiro256** 1.0 (Blackman & Vigna 2018), its state filled
+ * from the 64-bit seed by splitmix64 (Steele, Lea & Flood 2014). */
+typedef struct sand_rng {
+    uint64_t s[4];
+} sand_rng;
+void sand_rng_seed(sand_rng *g, uint64_t seed);
+uint64_t sand_rng_next(sand_rng *g);
+/* Uniform in [0, 1) with 53 random bits. */
+double sand_rng_uniform(sand_rng *g);
+/* A unit vector uniform on the sphere. */
+void sand_rng_direction(sand_rng *g, double u[3]);
+
+/* A growable set of spheres: centres x[i] [cm] and radii r[i] [cm], and
+ * the seed they were built from (0 for deterministic builders). */
+typedef struct sand_grains {
+    size_t n, cap;
+    double (*x)[3];
+    double *r;
+    uint64_t seed;
+} sand_grains;
+
+void sand_grains_init(sand_grains *g);   /* empty set */
+void sand_grains_free(sand_grains *g);   /* frees and empties */
+int sand_grains_add(sand_grains *g, const double x[3], double r);
+/* Mean of the centres (equal weights) into c. */
+void sand_grains_centroid(const sand_grains *g, double c[3]);
+
+/* Every builder below empties *g first, and on error leaves it empty.
+ * "Equilibrium distance" is r_i + r_j - delta0 (JKR equilibrium of the
+ * pair, sand_pair_init) for the material m. */
+
+/* Grain 1 (r1) at the origin, grain 2 (r2) at (r1 + r2 + gap, b, 0):
+ * surface gap `gap` along x and impact parameter b along y, for grain 2
+ * moving along -x. r2 = SAND_FLAT: only grain 1 is stored, at
+ * (r1 + gap, b, 0), the flat wall being the plane x = 0. */
+int sand_build_pair(sand_grains *g, double r1, double r2, double gap,
+                    double b);
+/* n grains of radius r along +x from the origin, neighbours at the
+ * equilibrium distance 2r - delta0. */
+int sand_build_chain(sand_grains *g, const sand_material *m, double r,
+                     size_t n);
+/* Ballistic particle-cluster aggregate of n grains of radius r (PD08
+ * sect. 3.1.1): grains arrive one by one on straight lines of uniformly
+ * random direction (= a randomly oriented target) at an impact parameter
+ * uniform over the disc that covers the aggregate, and stick where they
+ * first reach the equilibrium distance of a grain (no restructuring).
+ * The first grain sits at the origin. BPCA is the same aggregate. */
+int sand_build_pca(sand_grains *g, const sand_material *m, double r,
+                   size_t n, uint64_t seed);
+#define sand_build_bpca sand_build_pca
+/* Random ballistic deposition: n grains dropped along -z from (x, y)
+ * uniform in the square [0, side)^2 (NOT periodic: the square has open
+ * edges), each sticking at the equilibrium distance of the first grain
+ * it reaches. substrate = 0: the first grain sits at (side/2, side/2, r)
+ * and a drop that misses the cake is drawn again (one connected cake).
+ * substrate = 1: a drop that misses sticks to the flat floor z = 0 at
+ * its equilibrium height r - delta0(grain, flat). */
+int sand_build_rbd(sand_grains *g, const sand_material *m, double r,
+                   size_t n, double side, int substrate, uint64_t seed);
+/* Cubic close packing (fcc) of nx*ny*nz cubic cells, 4 grains each,
+ * nearest neighbours at 2r - delta0 (lattice constant sqrt(2)(2r-delta0)),
+ * cell corner at the origin. seed != 0 turns the block by a uniformly
+ * random rotation about its centre; seed = 0 keeps it axis-aligned. */
+int sand_build_ccp(sand_grains *g, const sand_material *m, double r,
+                   size_t nx, size_t ny, size_t nz, uint64_t seed);
+
+/* A cylinder: centre c (mid-height), axis (any length, normalised on
+ * use), diameter and height [cm]. */
+typedef struct sand_cylinder {
+    double c[3];
+    double axis[3];
+    double diameter, height;
+} sand_cylinder;
+/* Keep the grains whose centres lie inside the cylinder (PD08 3.1.1:
+ * "removing all grains outside of the desired contour"). */
+int sand_grains_cut_cylinder(sand_grains *g, const sand_cylinder *cyl);
+/* Filling factor: grain volume inside / cylinder volume.
+ * exact = 0: whole grains whose centres lie inside (the paper's count:
+ *   291 grains of 0.6 um in its cake give 0.146);
+ * exact = 1: the volume of each sphere that lies inside the cylinder,
+ *   by quadrature over slices (partial grains counted in part).
+ * In both the small lenses where grains overlap by delta0 count twice. */
+int sand_grains_filling_factor(const sand_grains *g,
+                               const sand_cylinder *cyl, int exact,
+                               double *phi);
 /* == end builders == */
 
 /* ================================================================== */
