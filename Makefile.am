@@ -1,5 +1,6 @@
 # Non-recursive build: each directory keeps its part in local.mk.
 ACLOCAL_AMFLAGS = -I m4
+ARFLAGS = cr
 AM_CPPFLAGS = -I$(top_srcdir)/src -I$(top_srcdir)/reference -I$(top_srcdir)/tests
 AM_CFLAGS = -std=c11 $(WARN_CFLAGS) $(SAND_CFLAGS_SAN) $(GSL_CFLAGS) $(LIBCONFIG_CFLAGS)
 AM_LDFLAGS = $(SAND_CFLAGS_SAN)

@@ -104,8 +104,8 @@ int sand_pair_init_twist(sand_pair *p, const sand_material *m, double r1,
     p->E_roll = 6.0 * M_PI * M_PI * gamma * R * m->xi_crit; /* DT97 eq. for E_roll */
     double at = sand_jkr_radius_touch(p), ab = sand_jkr_radius_break(p);
     /* Work along the stable branch, by quadrature of F d delta. */
-    p->E_break = -jkr_work(p, p->a0, ab);        /* a0 -> -delta_c */
-    p->E_hyst = -jkr_work(p, at, ab);            /* 0 -> -delta_c, not returned */
+    p->E_break = jkr_work(p, p->a0, ab);         /* a0 -> -delta_c */
+    p->E_hyst = jkr_work(p, at, ab);             /* 0 -> -delta_c, not returned */
     p->v_crit_eq3 = 1.07 * pow(gamma, 5.0 / 6.0)
         / (cbrt(p->Estar) * pow(R, 5.0 / 6.0) * sqrt(m->rho)); /* PD08 eq. 3 */
     p->v_crit = sqrt(2.0 * p->E_hyst / p->mu);   /* mu v^2/2 = E_hyst */

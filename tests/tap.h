@@ -8,9 +8,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-static int tap_n = 0, tap_failed = 0;
+static int tap_n = 0, tap_failed = 0, tap_planned = 0;
 
-static void tap_plan(int n) { printf("1..%d\n", n); fflush(stdout); }
+/* A plan up front; without one, tap_done() prints it at the end (TAP
+ * allows a trailing plan, and a crash before it is still an error). */
+static void tap_plan(int n) __attribute__((unused));
+static void tap_plan(int n) { printf("1..%d\n", n); fflush(stdout); tap_planned = 1; }
 
 static int tap_ok(int cond, const char *fmt, ...)
     __attribute__((format(printf, 2, 3), unused));
@@ -52,6 +55,11 @@ static void tap_diag(const char *fmt, ...)
 
 /* Exit status: 0 when every assertion passed and the plan was met. */
 static int tap_done(void) __attribute__((unused));
-static int tap_done(void) { return tap_failed ? 1 : 0; }
+static int tap_done(void)
+{
+    if (!tap_planned) printf("1..%d\n", tap_n);
+    fflush(stdout);
+    return tap_failed ? 1 : 0;
+}
 
 #endif
