@@ -166,6 +166,210 @@ int sand_pair_vcrit_asperity(const sand_pair *p, double h_asp, double yield,
 /* ================================================================== */
 /* Simulation: grains, contacts, walls, channels, integrator, events   */
 /* (sim.c, contact.c, integrate.c, cells.c).                           */
+/*
+ * One sand_sim owns all state (REBOUND style). Usage:
+ *   sand_sim *s = sand_sim_alloc(&mat);
+ *   sand_sim_add_grain(s, x, v, w, r); ...  sand_sim_add_wall(s, x, v, R);
+ *   settings through the sand_sim_set_* calls (before the first step);
+ *   sand_sim_run(s, t_end);   sand_sim_energy(s, &e);   sand_sim_free(s);
+ * Settings may be changed until the first step; the first step (or
+ * sand_sim_prepare) freezes the scene: pair constants, time step,
+ * contacts present at t = 0 (formed silently: no asperity loss, no event,
+ * tangential springs unstretched).
+ *
+ * Walls are spheres of any radius (PD08 uses 100 um "wall" grains) moving
+ * at a constant prescribed velocity: kinematic, never integrated, never
+ * rotating; the force and torque the grains exert on each are recorded
+ * every step, and the work the walls do enters the energy balance. */
+
+typedef struct sand_sim sand_sim;
+
+/* Interaction channels (bit flags). A channel that is off costs nothing. */
+enum {
+    SAND_CH_NORMAL   = 1u << 0, /* JKR normal force (PD08 eq. 13) */
+    SAND_CH_ROLL     = 1u << 1, /* rolling spring + limit (DT97, W07) */
+    SAND_CH_SLIDE    = 1u << 2, /* sliding spring + limit (W07) */
+    SAND_CH_TWIST    = 1u << 3, /* twisting spring + limit (W07) */
+    SAND_CH_ASPERITY = 1u << 4, /* asperity loss at first contact (PD08 eqs. 7-10) */
+    SAND_CH_DAMPING  = 1u << 5, /* F = -c v_n in contact (PD08 eq. 11) */
+    SAND_CH_TANGENTIAL = SAND_CH_ROLL | SAND_CH_SLIDE | SAND_CH_TWIST,
+    SAND_CH_ALL = 0x3fu
+};
+
+/* Integrators, chosen per simulation by a field. */
+typedef enum {
+    SAND_INT_VERLET = 0, /* velocity Verlet (kick-drift-kick), 2nd order */
+    SAND_INT_EULER = 1   /* symplectic Euler (kick then drift), 1st order */
+} sand_integrator;
+
+/* Default steps per shortest contact oscillation period (chosen from a
+ * convergence measurement of the pair stick/bounce threshold). */
+#define SAND_STEPS_PER_PERIOD_DEFAULT 50.0
+
+/* A grain (read-only view; index = value returned by sand_sim_add_grain). */
+typedef struct sand_grain {
+    double x[3], v[3], w[3]; /* position [cm], velocity [cm/s], angular velocity [rad/s] */
+    double f[3], t[3];       /* force [dyn], torque [dyn cm] at the current positions */
+    double r, m, I;          /* radius [cm], mass [g], moment of inertia 2/5 m r^2 [g cm^2] */
+    int type;                /* index of the grain's radius in the pair table */
+} sand_grain;
+
+/* A wall: kinematic sphere. f, t: force and torque the grains exert on it
+ * at the current step; work: work done by the wall on the grains so far. */
+typedef struct sand_wall {
+    double x[3], v[3];
+    double r;
+    double f[3], t[3];
+    double work;  /* [erg] */
+    size_t n_contacts;
+} sand_wall;
+
+/* One contact (read-only view). j is a grain index, or a wall index when
+ * j_is_wall. n: unit normal from grain i to j. */
+typedef struct sand_contact {
+    size_t i, j;
+    int j_is_wall;
+    double n[3];
+    double delta;      /* overlap [cm], > 0 compression */
+    double a;          /* contact radius [cm] */
+    double F_n;        /* normal JKR force [dyn], > 0 repulsive */
+    double n1[3], n2[3]; /* contact pointers fixed in the bodies of i and j (W07) */
+    double xi[3];      /* rolling displacement R (n1 + n2) [cm] (W07) */
+    double zeta[3];    /* sliding displacement [cm] (W07) */
+    double phi;        /* twisting angle [rad] */
+    double t_made;     /* time the contact formed [s] */
+} sand_contact;
+
+/* Event kinds; observers get those whose bit (1u << kind) is in their mask. */
+typedef enum {
+    SAND_EV_MADE = 0,     /* contact formed at delta >= 0 (energy: 0) */
+    SAND_EV_BROKEN,       /* contact broke at delta < -delta_c (energy: elastic
+                             energy left in the contact, dissipated by breaking,
+                             incl. the tangential springs) */
+    SAND_EV_ROLL,         /* rolling limit passed (energy removed from the spring) */
+    SAND_EV_SLIDE,        /* sliding limit passed */
+    SAND_EV_TWIST,        /* twisting limit passed */
+    SAND_EV_ASPERITY,     /* asperity energy dissipated at first contact */
+    SAND_EV_SAMPLE,       /* periodic sample (sand_sim_add_sampler) */
+    SAND_EV_NKINDS
+} sand_event_kind;
+#define SAND_EV_MASK_ALL ((1u << SAND_EV_NKINDS) - 1u)
+
+typedef struct sand_event {
+    sand_event_kind kind;
+    double t;          /* time [s] */
+    uint64_t step;     /* step number */
+    size_t i, j;       /* grains (j a wall index when j_is_wall); unused for samples */
+    int j_is_wall;
+    double energy;     /* [erg], see the kinds */
+} sand_event;
+
+/* Observer: return 0 to continue, > 0 to stop the run cleanly after this
+ * step (sand_sim_run returns SAND_OK and sand_sim_stopped() is true), < 0
+ * to abort it (sand_sim_run returns SAND_EINVAL with the observer's
+ * sand_error message, if it set one). */
+typedef int (*sand_observer_fn)(const sand_sim *sim, const sand_event *ev, void *ctx);
+
+/* Energy bookkeeping [erg]. Potentials are measured from the moment each
+ * contact formed (sand_jkr_contact_energy; springs unstretched), so the
+ * conserved quantity is total = kinetic + potential + dissipated - work. */
+typedef struct sand_energy {
+    double kin_trans, kin_rot;
+    double pot_normal, pot_roll, pot_slide, pot_twist;
+    double diss_break, diss_roll, diss_slide, diss_twist, diss_asperity, diss_damping;
+    double work_walls;    /* work done by the moving walls on the grains */
+    double work_external; /* work done by external loads (sand_sim_set_grain_load) */
+    double kinetic, potential, dissipated; /* sums of the above */
+    double total;       /* kinetic + potential + dissipated - work_walls - work_external */
+    double scale;       /* |kinetic| + |potential| + |dissipated| + |works|: for relative errors */
+} sand_energy;
+
+/* Counters (monotone over the run). */
+typedef struct sand_counts {
+    uint64_t steps;
+    uint64_t normal_evals;      /* JKR normal force evaluations */
+    uint64_t tangential_evals;  /* rolling/sliding/twisting spring evaluations */
+    uint64_t made, broken, roll_slips, slide_slips, twist_slips, asperity_hits;
+    uint64_t neighbor_builds;   /* cell-list rebuilds of the neighbour list */
+} sand_counts;
+
+sand_sim *sand_sim_alloc(const sand_material *m);   /* NULL + sand_errmsg on failure */
+void sand_sim_free(sand_sim *sim);
+
+/* Add a grain; returns its index (>= 0) or -SAND_EINVAL / -SAND_ENOMEM.
+ * w may be NULL (no spin); v may be NULL (at rest). At most 64 distinct radii. */
+long sand_sim_add_grain(sand_sim *sim, const double x[3], const double v[3],
+                        const double w[3], double r);
+/* Add a wall sphere of radius r at x moving at the constant velocity v
+ * (NULL: fixed); returns its index or a negative error code. */
+long sand_sim_add_wall(sand_sim *sim, const double x[3], const double v[3], double r);
+/* Change a wall's prescribed velocity (allowed at any time). */
+int sand_sim_set_wall_velocity(sand_sim *sim, size_t k, const double v[3]);
+
+/* Settings (before the first step; otherwise SAND_EINVAL). */
+/* Default channels: SAND_CH_NORMAL | SAND_CH_TANGENTIAL. */
+int sand_sim_set_channels(sand_sim *sim, unsigned channels);
+unsigned sand_sim_channels(const sand_sim *sim);
+/* Asperity model: deformed volume per unit area h_asp [cm] and yield
+ * strength [dyn/cm^2] (default: the material's). */
+int sand_sim_set_asperity(sand_sim *sim, double h_asp, double yield);
+/* Damping constant c [g/s] for all pairs; c < 0 (default) means per pair
+ * type sand_pair_damping(pair, 0.95, 100) with that pair's reduced mass
+ * (the grain mass for a grain-wall pair). */
+int sand_sim_set_damping(sand_sim *sim, double c);
+/* Fraction removed in n periods for the default damping rule (0.95, 100). */
+int sand_sim_set_damping_rule(sand_sim *sim, double removed, double n_periods);
+int sand_sim_set_integrator(sand_sim *sim, sand_integrator integ);
+/* dt = (min over pair types present of 2 pi sqrt(mu/k_n)) / steps_per_period. */
+int sand_sim_set_steps_per_period(sand_sim *sim, double steps_per_period);
+/* An explicit time step [s] (> 0) overrides steps_per_period; 0 = automatic. */
+int sand_sim_set_dt(sand_sim *sim, double dt);
+/* Instability: the run stops with SAND_EUNSTABLE when total energy grows
+ * by more than tol * scale above its start (default 1e-2), checked every
+ * check_every steps (default 1000, and at each sample). */
+int sand_sim_set_energy_check(sand_sim *sim, double tol, uint64_t check_every);
+
+/* Observers of events; mask of (1u << kind) bits. */
+int sand_sim_add_observer(sand_sim *sim, unsigned mask, sand_observer_fn fn, void *ctx);
+/* A sampler called with a SAND_EV_SAMPLE event at t = 0 (on the first
+ * step) and then every `interval` seconds of simulated time (at the first
+ * step at or after each multiple). */
+int sand_sim_add_sampler(sand_sim *sim, double interval, sand_observer_fn fn, void *ctx);
+
+/* Freeze the scene (pair table, dt, initial contacts). Called by the
+ * first step if not called before. */
+int sand_sim_prepare(sand_sim *sim);
+/* One step of the integrator. */
+int sand_sim_step(sand_sim *sim);
+/* Step until t >= t_end, an observer stops it, or an error. */
+int sand_sim_run(sand_sim *sim, double t_end);
+int sand_sim_stopped(const sand_sim *sim);
+
+/* Accessors. */
+double sand_sim_time(const sand_sim *sim);
+double sand_sim_dt(const sand_sim *sim);              /* valid after prepare */
+double sand_sim_min_period(const sand_sim *sim);      /* valid after prepare */
+double sand_sim_steps_per_period(const sand_sim *sim);
+sand_integrator sand_sim_integrator(const sand_sim *sim);
+const sand_material *sand_sim_material(const sand_sim *sim);
+size_t sand_sim_grain_count(const sand_sim *sim);
+const sand_grain *sand_sim_grain(const sand_sim *sim, size_t i);
+/* Set a grain's velocity / angular velocity / position (e.g. between
+ * runs; positions only before the first step). */
+int sand_sim_set_grain_velocity(sand_sim *sim, size_t i, const double v[3], const double w[3]);
+/* Apply a constant external force and torque to a grain (added every
+ * step, NULL = zero; their work is accounted in work_external). */
+int sand_sim_set_grain_load(sand_sim *sim, size_t i, const double f[3], const double t[3]);
+size_t sand_sim_wall_count(const sand_sim *sim);
+const sand_wall *sand_sim_wall(const sand_sim *sim, size_t k);
+size_t sand_sim_contact_count(const sand_sim *sim);
+const sand_contact *sand_sim_contact(const sand_sim *sim, size_t k);
+/* The pair constants of grains i and j (j_is_wall: wall j), as used. */
+const sand_pair *sand_sim_pair(const sand_sim *sim, size_t i, size_t j, int j_is_wall);
+/* The damping constant used for that pair [g/s] (0 if damping is off). */
+double sand_sim_pair_damping(const sand_sim *sim, size_t i, size_t j, int j_is_wall);
+void sand_sim_energy(const sand_sim *sim, sand_energy *e);
+void sand_sim_counts(const sand_sim *sim, sand_counts *c);
 /* == end simulation == */
 
 /* ================================================================== */
