@@ -1,1 +1,33 @@
-# validation: see the issue that builds it
+# validation: sand-validate (cases against closed forms, the reference
+# solver, the simulator and the paper) and sand-calibrate (asperity fit).
+noinst_LIBRARIES += validation/libval.a
+validation_libval_a_SOURCES = validation/val.h validation/val_core.c \
+	validation/val_closed.h validation/val_closed.c \
+	validation/calib.h validation/calib.c
+
+# The measurements: the source tree's copy, or the installed one.
+VAL_DATA_DEFS = -DSAND_CALIB_DATA='"$(abs_top_srcdir)/validation/data/poppe2000.csv"'
+dist_pkgdata_DATA = validation/data/poppe2000.csv
+
+bin_PROGRAMS += validation/sand-validate validation/sand-calibrate
+validation_sand_validate_SOURCES = validation/sand-validate.c \
+	validation/cases_analytic.c validation/cases_calib.c \
+	validation/cases_ref.c validation/cases_sim.c
+validation_sand_validate_CPPFLAGS = $(AM_CPPFLAGS) $(VAL_DATA_DEFS)
+validation_sand_validate_LDADD = validation/libval.a src/libsand.a \
+	$(GSL_LIBS) -lm
+validation_sand_calibrate_SOURCES = validation/sand-calibrate.c
+validation_sand_calibrate_CPPFLAGS = $(AM_CPPFLAGS) $(VAL_DATA_DEFS)
+validation_sand_calibrate_LDADD = validation/libval.a src/libsand.a \
+	$(GSL_LIBS) -lm
+
+# make validate: every case; fails when one fails (findings do not fail).
+.PHONY: validate
+validate: validation/sand-validate$(EXEEXT)
+	$(MKDIR_P) results
+	./validation/sand-validate$(EXEEXT) --out results
+
+clean-local: clean-results
+.PHONY: clean-results
+clean-results:
+	-rm -rf results

@@ -1,0 +1,250 @@
+/* calib.c — fitting the asperity parameter h_asp to measured v_crit. */
+#include "config.h"
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_multifit_nlinear.h>
+#include <gsl/gsl_roots.h>
+#include "calib.h"
+
+/* Split one CSV line in place at commas (no quoting in this file). */
+static int split(char *s, char **f, int max)
+{
+    int n = 0;
+    for (;;) {
+        while (isspace((unsigned char)*s)) s++;
+        f[n++] = s;
+        char *c = strchr(s, ',');
+        char *e = c ? c : s + strlen(s);
+        while (e > s && isspace((unsigned char)e[-1])) e--;
+        if (!c) { *e = 0; break; }
+        *e = 0;
+        s = c + 1;
+        if (n == max) return n + 1;
+    }
+    return n;
+}
+
+static int number(const char *path, int line, const char *field, const char *s,
+                  double *x)
+{
+    char *end;
+    errno = 0;
+    *x = strtod(s, &end);
+    if (end == s || *end || errno || !isfinite(*x) || *x <= 0)
+        return sand_error(SAND_EINVAL, "%s:%d: field '%s': expected a number > 0, got '%s'",
+                          path, line, field, s);
+    return SAND_OK;
+}
+
+int calib_load(const char *path, calib_point **pts, size_t *n)
+{
+    static const char *cols[] = {"radius_um", "v_crit_m_s", "sigma_m_s", "target", "material", "source"};
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return sand_error(SAND_EIO, "%s: %s", path, strerror(errno));
+    char buf[1024];
+    int line = 0, header = 0, rc = SAND_OK;
+    size_t cap = 0;
+    *pts = NULL;
+    *n = 0;
+    while (fgets(buf, sizeof buf, f)) {
+        line++;
+        char *s = buf;
+        while (isspace((unsigned char)*s)) s++;
+        if (*s == '#' || *s == 0) continue;
+        char *fld[8];
+        int nf = split(s, fld, 7);
+        if (!header) {
+            for (int i = 0; i < 6; i++)
+                if (nf != 6 || strcmp(fld[i < nf ? i : 0], cols[i]) != 0) {
+                    rc = sand_error(SAND_EINVAL, "%s:%d: header must be "
+                                    "radius_um,v_crit_m_s,sigma_m_s,target,material,source", path, line);
+                    goto done;
+                }
+            header = 1;
+            continue;
+        }
+        if (nf != 6) {
+            rc = sand_error(SAND_EINVAL, "%s:%d: expected 6 fields, got %d", path, line, nf);
+            goto done;
+        }
+        if (*n == cap) {
+            cap = cap ? 2 * cap : 8;
+            calib_point *q = realloc(*pts, cap * sizeof *q);
+            if (!q) { rc = sand_error(SAND_ENOMEM, "out of memory"); goto done; }
+            *pts = q;
+        }
+        calib_point *p = &(*pts)[*n];
+        memset(p, 0, sizeof *p);
+        if ((rc = number(path, line, "radius_um", fld[0], &p->r)) ||
+            (rc = number(path, line, "v_crit_m_s", fld[1], &p->v)) ||
+            (rc = number(path, line, "sigma_m_s", fld[2], &p->sigma)))
+            goto done;
+        p->r *= 1e-4;                            /* um -> cm */
+        p->v *= 100;                             /* m/s -> cm/s */
+        p->sigma *= 100;
+        if (strcmp(fld[3], "flat") == 0) p->flat = 1;
+        else if (strcmp(fld[3], "equal") == 0) p->flat = 0;
+        else {
+            rc = sand_error(SAND_EINVAL, "%s:%d: field 'target': expected flat or equal, got '%s'",
+                            path, line, fld[3]);
+            goto done;
+        }
+        sand_material m;
+        if (sand_material_preset(fld[4], &m)) {
+            rc = sand_error(SAND_EINVAL, "%s:%d: field 'material': %s", path, line, sand_errmsg());
+            goto done;
+        }
+        snprintf(p->material, sizeof p->material, "%s", fld[4]);
+        snprintf(p->source, sizeof p->source, "%s", fld[5]);
+        (*n)++;
+    }
+    if (!header)
+        rc = sand_error(SAND_EINVAL, "%s: no header line", path);
+    else if (*n == 0)
+        rc = sand_error(SAND_EINVAL, "%s: no measurements", path);
+done:
+    fclose(f);
+    if (rc) { free(*pts); *pts = NULL; *n = 0; }
+    return rc;
+}
+
+static int point_pair(const calib_point *pt, double Y, sand_pair *p)
+{
+    sand_material m;
+    int rc = sand_material_preset(pt->material, &m);
+    if (rc) return rc;
+    m.yield = Y;
+    return sand_pair_init(p, &m, pt->r, pt->flat ? SAND_FLAT : pt->r);
+}
+
+int calib_vcrit(const calib_point *pt, double Y, double h, double *v)
+{
+    sand_pair p;
+    int rc = point_pair(pt, Y, &p);
+    if (rc) return rc;
+    return sand_pair_vcrit_asperity(&p, h, Y, v);
+}
+
+struct root_arg { const calib_point *pt; double Y; int rc; };
+
+static double root_fn(double lh, void *arg)
+{
+    struct root_arg *q = arg;
+    double v;
+    int rc = calib_vcrit(q->pt, q->Y, exp(lh), &v);
+    if (rc) { q->rc = rc; return NAN; }
+    return log(v / q->pt->v);
+}
+
+int calib_root(const calib_point *pt, double Y, double *h)
+{
+    double v0;
+    int rc = calib_vcrit(pt, Y, 0.0, &v0);
+    if (rc) return rc;
+    if (pt->v <= v0)
+        return sand_error(SAND_EINVAL, "target v_crit %.4g m/s is below the pure-JKR value %.4g m/s: "
+                          "no asperity loss can lower it", pt->v / 100, v0 / 100);
+    /* v_crit grows monotonically with h (more loss at first contact);
+     * bracket ln h by doubling from 1e-12 cm. */
+    struct root_arg q = {pt, Y, 0};
+    double lo = log(1e-12), hi = lo;
+    while (root_fn(hi, &q) < 0) {
+        if (q.rc) return q.rc;
+        lo = hi;
+        hi += log(4.0);
+        if (hi > log(1.0))
+            return sand_error(SAND_ENOCONV, "no h_asp below 1 cm reaches %.4g m/s", pt->v / 100);
+    }
+    gsl_function F = {root_fn, &q};
+    gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    gsl_root_fsolver_set(s, &F, lo, hi);
+    int status = GSL_CONTINUE;
+    for (int it = 0; it < 200 && status == GSL_CONTINUE; it++) {
+        gsl_root_fsolver_iterate(s);
+        status = gsl_root_test_interval(gsl_root_fsolver_x_lower(s),
+                                        gsl_root_fsolver_x_upper(s), 1e-14, 0);
+    }
+    *h = exp(gsl_root_fsolver_root(s));
+    gsl_root_fsolver_free(s);
+    if (q.rc) return q.rc;
+    return status == GSL_SUCCESS ? SAND_OK
+        : sand_error(SAND_ENOCONV, "h_asp root find did not converge");
+}
+
+struct fit_arg { const calib_point *pts; size_t n; double Y, h_scale; int rc; };
+
+/* Residuals (model - measured) / sigma, with h = h_scale exp(x0) > 0. */
+static int fit_f(const gsl_vector *x, void *arg, gsl_vector *f)
+{
+    struct fit_arg *q = arg;
+    double h = q->h_scale * exp(gsl_vector_get(x, 0));
+    for (size_t i = 0; i < q->n; i++) {
+        double v;
+        int rc = calib_vcrit(&q->pts[i], q->Y, h, &v);
+        if (rc) { q->rc = rc; return GSL_EDOM; }
+        gsl_vector_set(f, i, (v - q->pts[i].v) / q->pts[i].sigma);
+    }
+    return GSL_SUCCESS;
+}
+
+int calib_fit_lsq(const calib_point *pts, size_t n, double Y, calib_fit *fit)
+{
+    if (n < 1)
+        return sand_error(SAND_EINVAL, "no measurements to fit");
+    /* Start from the root for the most precise point. */
+    size_t best = 0;
+    for (size_t i = 1; i < n; i++)
+        if (pts[i].sigma / pts[i].v < pts[best].sigma / pts[best].v) best = i;
+    double h0;
+    int rc = calib_root(&pts[best], Y, &h0);
+    if (rc) return rc;
+    struct fit_arg q = {pts, n, Y, h0, 0};
+    gsl_multifit_nlinear_fdf fdf = {0};
+    fdf.f = fit_f;
+    fdf.n = n;
+    fdf.p = 1;
+    fdf.params = &q;
+    gsl_multifit_nlinear_parameters par = gsl_multifit_nlinear_default_parameters();
+    gsl_multifit_nlinear_workspace *w =
+        gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, n, 1);
+    gsl_vector *x = gsl_vector_calloc(1);
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    gsl_multifit_nlinear_init(x, &fdf, w);
+    int info;
+    int status = gsl_multifit_nlinear_driver(200, 1e-12, 1e-12, 1e-12, NULL, NULL, &info, w);
+    gsl_set_error_handler(old);
+    if (q.rc || status) {
+        rc = q.rc ? q.rc : sand_error(SAND_ENOCONV, "least-squares fit failed: %s", gsl_strerror(status));
+    } else {
+        double xs = gsl_vector_get(gsl_multifit_nlinear_position(w), 0);
+        gsl_vector *res = gsl_multifit_nlinear_residual(w);
+        gsl_matrix *J = gsl_multifit_nlinear_jac(w);
+        gsl_matrix *C = gsl_matrix_alloc(1, 1);
+        gsl_multifit_nlinear_covar(J, 0.0, C);
+        double chi2;
+        gsl_blas_ddot(res, res, &chi2);
+        fit->h = h0 * exp(xs);
+        /* d h / d x = h: linear propagation of the 1-parameter covariance. */
+        fit->sigma_h = fit->h * sqrt(gsl_matrix_get(C, 0, 0));
+        fit->chi2 = chi2;
+        fit->dof = (int)n - 1;
+        fit->sigma_h_scaled = fit->dof > 0 ? fit->sigma_h * sqrt(chi2 / fit->dof) : NAN;
+        fit->iterations = (int)gsl_multifit_nlinear_niter(w);
+        gsl_matrix_free(C);
+    }
+    gsl_vector_free(x);
+    gsl_multifit_nlinear_free(w);
+    return rc;
+}
+
+double calib_area_fraction(double h, double r_asp)
+{
+    return sand_asperity_area_fraction(h, r_asp); /* PD08 eq. 10: f = 3 h / (2 r_asp) */
+}

@@ -1,0 +1,159 @@
+/* sand-validate — run the validation cases; write results/validation.csv,
+ * workprecision.csv and extremes.csv; print one TAP line per case. */
+#include "config.h"
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include "val.h"
+
+static const val_case *const groups[] = {
+    val_cases_analytic, val_cases_calib, val_cases_ref, val_cases_sim,
+};
+
+static const char *status_name(val_status s)
+{
+    switch (s) {
+    case VAL_PASS: return "pass";
+    case VAL_FINDING: return "disagrees-with-paper";
+    case VAL_FAIL: return "fail";
+    default: return "skipped";
+    }
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: sand-validate [--quick] [--out DIR] [--only TEXT] [--list]\n"
+        "Run the validation cases of sand against closed forms, the CVODE reference\n"
+        "solver and the paper (Paszun & Dominik 2008); print TAP, write\n"
+        "DIR/validation.csv, DIR/workprecision.csv, DIR/extremes.csv and the series\n"
+        "the report plots. Exit status 1 when a case fails (a disagreement with\n"
+        "the paper alone is a finding, not a failure).\n"
+        "  --quick      the fast subset (seconds; run by make check)\n"
+        "  --out DIR    results directory (default: results; created if missing)\n"
+        "  --only TEXT  run only the cases whose id contains TEXT\n"
+        "  --list       list the case ids and exit\n"
+        "  --help       this text\n");
+}
+
+static void write_row(FILE *f, const val_row *r)
+{
+    val_csv_str(f, r->id); fputc(',', f);
+    val_csv_str(f, r->quantity); fputc(',', f);
+    val_csv_str(f, r->unit); fputc(',', f);
+    val_csv_num(f, r->analytic); fputc(',', f);
+    val_csv_str(f, r->formula); fputc(',', f);
+    val_csv_num(f, r->reference); fputc(',', f);
+    val_csv_num(f, r->simulated); fputc(',', f);
+    val_csv_num(f, r->paper); fputc(',', f);
+    val_csv_num(f, r->tol); fputc(',', f);
+    val_csv_str(f, r->tol_source); fputc(',', f);
+    val_csv_num(f, r->paper_tol); fputc(',', f);
+    val_csv_str(f, r->paper_tol_source); fputc(',', f);
+    val_csv_str(f, status_name(r->status)); fputc(',', f);
+    val_csv_str(f, r->note); fputc(',', f);
+    fprintf(f, "%.4f\n", r->cpu);
+}
+
+static void show(FILE *f, const char *label, double x)
+{
+    if (isfinite(x)) fprintf(f, " %s %.6g", label, x);
+}
+
+int main(int argc, char **argv)
+{
+    const char *outdir = "results", *only = NULL;
+    int quick = 0, list = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "--help") == 0) { usage(stdout); return 0; }
+        else if (strcmp(a, "--quick") == 0) quick = 1;
+        else if (strcmp(a, "--list") == 0) list = 1;
+        else if (strcmp(a, "--out") == 0 && i + 1 < argc) outdir = argv[++i];
+        else if (strcmp(a, "--only") == 0 && i + 1 < argc) only = argv[++i];
+        else {
+            fprintf(stderr, "sand-validate: unknown option or missing value '%s' (see --help)\n", a);
+            return 2;
+        }
+    }
+    int ncase = 0;
+    for (size_t g = 0; g < sizeof groups / sizeof *groups; g++)
+        for (const val_case *c = groups[g]; c->id; c++)
+            if ((!quick || c->quick) && (!only || strstr(c->id, only))) {
+                if (list) printf("%s%s\n", c->id, c->quick ? " (quick)" : "");
+                ncase++;
+            }
+    if (list) return 0;
+    if (ncase == 0) {
+        fprintf(stderr, "sand-validate: no case matches '%s'\n", only ? only : "");
+        return 2;
+    }
+    if (mkdir(outdir, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, "sand-validate: cannot create %s: %s\n", outdir, strerror(errno));
+        return 2;
+    }
+    val_ctx ctx = {0};
+    ctx.outdir = outdir;
+    ctx.quick = quick;
+    val_file vf;
+    if (val_file_open(&vf, outdir, "validation.csv") ||
+        val_file_open(&ctx.wp, outdir, "workprecision.csv") ||
+        val_file_open(&ctx.ex, outdir, "extremes.csv")) {
+        fprintf(stderr, "sand-validate: %s\n", sand_errmsg());
+        return 2;
+    }
+    fprintf(vf.f, "id,quantity,unit,analytic,analytic_formula,reference,simulated,paper,"
+                  "tolerance,tolerance_source,paper_tolerance,paper_tolerance_source,status,note,cpu_s\n");
+    fprintf(ctx.wp.f, "study,integrator,steps_per_period,dt_s,value,exact,exact_source,"
+                      "rel_error,cpu_s,observed_order\n");
+    fprintf(ctx.ex.f, "id,what,parameter,unit,expected,got,tolerance,outcome,message\n");
+    printf("1..%d\n", ncase);
+    int k = 0, nfail = 0, nfind = 0;
+    double t_all = val_cpu_now();
+    for (size_t g = 0; g < sizeof groups / sizeof *groups; g++)
+        for (const val_case *c = groups[g]; c->id; c++) {
+            if ((quick && !c->quick) || (only && !strstr(c->id, only)))
+                continue;
+            val_row r;
+            val_row_init(&r, c->id, "", "");
+            double t0 = val_cpu_now();
+            if (c->fn(&ctx, &r) != 0 && r.status == VAL_PASS) {
+                r.status = VAL_FAIL;
+                val_note(&r, "case could not run: %s", sand_errmsg());
+            }
+            r.cpu = val_cpu_now() - t0;
+            snprintf(r.id, sizeof r.id, "%s", c->id);
+            write_row(vf.f, &r);
+            k++;
+            if (r.status == VAL_SKIP) {
+                printf("ok %d - %s # SKIP %s\n", k, r.id, r.note);
+                continue;
+            }
+            printf("%s %d - %s: %s [%s]\n", r.status == VAL_FAIL ? "not ok" : "ok", k, r.id,
+                   r.quantity, status_name(r.status));
+            printf("#  ");
+            show(stdout, "analytic", r.analytic);
+            show(stdout, "reference", r.reference);
+            show(stdout, "simulated", r.simulated);
+            show(stdout, "paper", r.paper);
+            printf(" %s (%.2f s cpu)\n", r.unit, r.cpu);
+            if (r.note[0])
+                printf("#   %s\n", r.note);
+            nfail += r.status == VAL_FAIL;
+            nfind += r.status == VAL_FINDING;
+            fflush(stdout);
+        }
+    int ok = 1;
+    ok &= val_file_close(&vf, 1) == SAND_OK;
+    ok &= val_file_close(&ctx.wp, 1) == SAND_OK;
+    ok &= val_file_close(&ctx.ex, 1) == SAND_OK;
+    if (!ok)
+        fprintf(stderr, "sand-validate: %s\n", sand_errmsg());
+    printf("# %d cases: %d failed, %d findings (disagreements with the paper), "
+           "%d extremes silently wrong; %.1f s cpu; results in %s/\n",
+           k, nfail, nfind, ctx.ex_wrong, val_cpu_now() - t_all, outdir);
+    return (nfail || ctx.ex_wrong || !ok) ? 1 : 0;
+}

@@ -1,0 +1,158 @@
+/* val_core.c — rows, tolerance checks, and result files for sand-validate. */
+#include "config.h"
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include "val.h"
+
+void val_row_init(val_row *r, const char *id, const char *quantity,
+                  const char *unit)
+{
+    memset(r, 0, sizeof *r);
+    snprintf(r->id, sizeof r->id, "%s", id);
+    snprintf(r->quantity, sizeof r->quantity, "%s", quantity);
+    snprintf(r->unit, sizeof r->unit, "%s", unit);
+    r->analytic = r->reference = r->simulated = r->paper = NAN;
+    r->tol = r->paper_tol = NAN;
+    r->status = VAL_PASS;
+}
+
+void val_note(val_row *r, const char *fmt, ...)
+{
+    size_t n = strlen(r->note);
+    if (n && n + 2 < sizeof r->note) {
+        strcat(r->note, "; ");
+        n += 2;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(r->note + n, sizeof r->note - n, fmt, ap);
+    va_end(ap);
+}
+
+double val_rel(double a, double b)
+{
+    return fabs(a - b) / fabs(b);
+}
+
+int val_check(val_row *r, const char *what, double got, double want, double tol)
+{
+    double e = val_rel(got, want);
+    if (e <= tol && isfinite(got))
+        return 1;
+    r->status = VAL_FAIL;
+    val_note(r, "%s: %.6g vs %.6g, rel. diff %.3g > %.3g", what, got, want, e, tol);
+    return 0;
+}
+
+int val_check_paper(val_row *r, const char *what, double value)
+{
+    if (!isfinite(r->paper))
+        return 1;
+    if (fabs(value - r->paper) <= r->paper_tol)
+        return 1;
+    if (r->status == VAL_PASS)
+        r->status = VAL_FINDING;
+    val_note(r, "FINDING: %s %.4g vs the paper's %.4g %s (tolerance %.2g %s: %s)",
+             what, value, r->paper, r->unit, r->paper_tol, r->unit, r->paper_tol_source);
+    return 0;
+}
+
+int val_file_open(val_file *vf, const char *dir, const char *name)
+{
+    snprintf(vf->path, sizeof vf->path, "%s/%s", dir, name);
+    snprintf(vf->tmp, sizeof vf->tmp, "%s.tmp", vf->path);
+    vf->f = fopen(vf->tmp, "w");
+    if (!vf->f)
+        return sand_error(SAND_EIO, "%s: %s", vf->tmp, strerror(errno));
+    return SAND_OK;
+}
+
+int val_file_close(val_file *vf, int ok)
+{
+    if (!vf->f)
+        return SAND_OK;
+    int bad = ferror(vf->f);
+    bad |= fclose(vf->f) != 0;
+    vf->f = NULL;
+    if (!ok || bad) {
+        remove(vf->tmp);
+        return bad ? sand_error(SAND_EIO, "%s: write failed", vf->tmp) : SAND_OK;
+    }
+    if (rename(vf->tmp, vf->path) != 0)
+        return sand_error(SAND_EIO, "%s: %s", vf->path, strerror(errno));
+    return SAND_OK;
+}
+
+void val_csv_str(FILE *f, const char *s)
+{
+    if (strpbrk(s, ",\"\n")) {
+        fputc('"', f);
+        for (; *s; s++) {
+            if (*s == '"')
+                fputc('"', f);
+            fputc(*s, f);
+        }
+        fputc('"', f);
+    } else {
+        fputs(s, f);
+    }
+}
+
+void val_csv_num(FILE *f, double x)
+{
+    if (isfinite(x))
+        fprintf(f, "%.10g", x);
+}
+
+void val_wp_row(val_ctx *c, const char *study, const char *integrator,
+                double steps_per_period, double dt, double value,
+                double exact, const char *exact_source, double err,
+                double cpu, double order)
+{
+    FILE *f = c->wp.f;
+    if (!f)
+        return;
+    val_csv_str(f, study); fputc(',', f);
+    val_csv_str(f, integrator); fputc(',', f);
+    val_csv_num(f, steps_per_period); fputc(',', f);
+    val_csv_num(f, dt); fputc(',', f);
+    val_csv_num(f, value); fputc(',', f);
+    val_csv_num(f, exact); fputc(',', f);
+    val_csv_str(f, exact_source); fputc(',', f);
+    val_csv_num(f, err); fputc(',', f);
+    val_csv_num(f, cpu); fputc(',', f);
+    val_csv_num(f, order); fputc('\n', f);
+    c->wp_rows++;
+}
+
+void val_ex_row(val_ctx *c, const char *id, const char *what, double param,
+                const char *param_unit, double expected, double got,
+                double tol, const char *outcome, const char *message)
+{
+    FILE *f = c->ex.f;
+    if (strcmp(outcome, "WRONG") == 0)
+        c->ex_wrong++;
+    if (!f)
+        return;
+    val_csv_str(f, id); fputc(',', f);
+    val_csv_str(f, what); fputc(',', f);
+    val_csv_num(f, param); fputc(',', f);
+    val_csv_str(f, param_unit); fputc(',', f);
+    val_csv_num(f, expected); fputc(',', f);
+    val_csv_num(f, got); fputc(',', f);
+    val_csv_num(f, tol); fputc(',', f);
+    val_csv_str(f, outcome); fputc(',', f);
+    val_csv_str(f, message ? message : ""); fputc('\n', f);
+    c->ex_rows++;
+}
+
+double val_cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
