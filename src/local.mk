@@ -6,9 +6,10 @@ SAND_FOUNDATION_SRC = src/error.c src/material.c src/jkr.c src/plastic.c
 # Simulation engine.
 SAND_SIM_SRC =
 # Scene builders.
-SAND_BUILD_SRC =
+SAND_BUILD_SRC = src/build.c src/build_rng.c src/build_aggregate.c \
+	src/build_cylinder.c src/build_internal.h
 # Scenes and outputs.
-SAND_SCENE_SRC =
+SAND_SCENE_SRC = src/scene.c src/scene_builtin.c src/output.c src/xyz.c
 
 src_libsand_a_SOURCES = $(SAND_FOUNDATION_SRC) $(SAND_SIM_SRC) \
 	$(SAND_BUILD_SRC) $(SAND_SCENE_SRC)

@@ -11,5 +11,8 @@ TESTS += tests/test-material tests/test-jkr tests/test-plastic
 # Simulation tests (sim part) go below this line.
 
 # Builder tests go below this line.
+check_PROGRAMS += tests/test-build
+tests_test_build_LDADD = $(TAP_LDADD)
+TESTS += tests/test-build
 
 # Scene and output tests go below this line.

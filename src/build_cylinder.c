@@ -1,0 +1,194 @@
+#include "config.h"
+/* build_cylinder.c — cutting a grain set to a cylinder, and its filling
+ * factor (PD08 sect. 3.1.1: the cake is "shaped into a cylinder by
+ * removing all grains outside of the desired contour"). */
+#include <math.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_integration.h>
+
+#include "sand.h"
+
+typedef struct frame {
+    double c[3], n[3]; /* centre, unit axis */
+    double R, H2;      /* radius, half height */
+} frame;
+
+static int frame_make(const sand_cylinder *cyl, frame *f)
+{
+    if (!cyl)
+        return sand_error(SAND_EINVAL, "cylinder is NULL");
+    double len = sqrt(cyl->axis[0] * cyl->axis[0] + cyl->axis[1] * cyl->axis[1] +
+                      cyl->axis[2] * cyl->axis[2]);
+    if (!(len > 0.0) || !isfinite(len))
+        return sand_error(SAND_EINVAL, "cylinder: axis must be a non-zero vector");
+    if (!(cyl->diameter > 0.0) || !isfinite(cyl->diameter))
+        return sand_error(SAND_EINVAL, "cylinder: diameter must be > 0, got %g", cyl->diameter);
+    if (!(cyl->height > 0.0) || !isfinite(cyl->height))
+        return sand_error(SAND_EINVAL, "cylinder: height must be > 0, got %g", cyl->height);
+    for (int k = 0; k < 3; k++) {
+        f->c[k] = cyl->c[k];
+        f->n[k] = cyl->axis[k] / len;
+    }
+    f->R = 0.5 * cyl->diameter;
+    f->H2 = 0.5 * cyl->height;
+    return SAND_OK;
+}
+
+/* Axial coordinate h and distance s from the axis of point p. */
+static void frame_coords(const frame *f, const double p[3], double *h, double *s)
+{
+    double w[3] = {p[0] - f->c[0], p[1] - f->c[1], p[2] - f->c[2]};
+    *h = w[0] * f->n[0] + w[1] * f->n[1] + w[2] * f->n[2];
+    double q = w[0] * w[0] + w[1] * w[1] + w[2] * w[2] - *h * *h;
+    *s = sqrt(fmax(q, 0.0));
+}
+
+int sand_grains_cut_cylinder(sand_grains *g, const sand_cylinder *cyl)
+{
+    frame f;
+    int rc = frame_make(cyl, &f);
+    if (rc)
+        return rc;
+    size_t k = 0;
+    for (size_t i = 0; i < g->n; i++) {
+        double h, s;
+        frame_coords(&f, g->x[i], &h, &s);
+        if (fabs(h) <= f.H2 && s <= f.R) {
+            for (int d = 0; d < 3; d++)
+                g->x[k][d] = g->x[i][d];
+            g->r[k] = g->r[i];
+            k++;
+        }
+    }
+    g->n = k;
+    return SAND_OK;
+}
+
+/* Area of the intersection of two discs of radii a and b whose centres
+ * are s apart (the circle-circle lens, e.g. Weisstein, MathWorld). */
+static double disc_overlap(double a, double b, double s)
+{
+    if (a <= 0.0 || b <= 0.0 || s >= a + b)
+        return 0.0;
+    if (s <= fabs(a - b)) {
+        double m = fmin(a, b);
+        return M_PI * m * m;
+    }
+    double ca = (s * s + a * a - b * b) / (2.0 * s * a);
+    double cb = (s * s + b * b - a * a) / (2.0 * s * b);
+    ca = fmax(-1.0, fmin(1.0, ca));
+    cb = fmax(-1.0, fmin(1.0, cb));
+    double k = (-s + a + b) * (s + a - b) * (s - a + b) * (s + a + b);
+    return a * a * acos(ca) + b * b * acos(cb) - 0.5 * sqrt(fmax(k, 0.0));
+}
+
+/* Volume of a sphere of radius r between the planes z = lo and z = hi
+ * relative to its centre: integral of pi (r^2 - z^2) dz. */
+static double sphere_slab(double r, double lo, double hi)
+{
+    lo = fmax(lo, -r);
+    hi = fmin(hi, r);
+    if (hi <= lo)
+        return 0.0;
+    return M_PI * (r * r * (hi - lo) - (hi * hi * hi - lo * lo * lo) / 3.0);
+}
+
+typedef struct slice_arg {
+    double r, s, R;
+} slice_arg;
+
+/* Area of the slice z of the sphere that lies inside the cylinder. */
+static double slice_area(double z, void *vp)
+{
+    const slice_arg *a = vp;
+    double rho2 = a->r * a->r - z * z;
+    if (rho2 <= 0.0)
+        return 0.0;
+    return disc_overlap(sqrt(rho2), a->R, a->s);
+}
+
+/* Volume of the sphere (radius r, axial position h, off-axis s) inside
+ * the cylinder f: closed forms when the sphere's disc projection lies
+ * wholly inside or outside, quadrature over z otherwise. */
+static int sphere_inside(const frame *f, double r, double h, double s,
+                         gsl_integration_workspace *ws, double *v)
+{
+    double lo = -f->H2 - h, hi = f->H2 - h; /* the caps, relative to the centre */
+    if (s >= f->R + r || hi <= -r || lo >= r) {
+        *v = 0.0;
+        return SAND_OK;
+    }
+    if (s + r <= f->R) {
+        *v = sphere_slab(r, lo, hi);
+        return SAND_OK;
+    }
+    lo = fmax(lo, -r);
+    hi = fmin(hi, r);
+    /* the slice area has kinks where the slice disc radius equals |R - s|
+     * (disc wholly inside, or the cylinder wholly inside the slice); split
+     * the integral there so that the quadrature sees smooth pieces */
+    double cuts[4];
+    int nc = 0;
+    double k = fabs(f->R - s);
+    if (k < r) {
+        double zk = sqrt(r * r - k * k);
+        if (-zk > lo && -zk < hi)
+            cuts[nc++] = -zk;
+        if (zk > lo && zk < hi)
+            cuts[nc++] = zk;
+    }
+    slice_arg arg = {r, s, f->R};
+    gsl_function F = {slice_area, &arg};
+    double a = lo, total = 0.0;
+    for (int i = 0; i <= nc; i++) {
+        double b = i < nc ? cuts[i] : hi;
+        double val, err;
+        int st = gsl_integration_qags(&F, a, b, 0.0, 1e-10, ws->limit, ws, &val, &err);
+        if (st && st != GSL_EROUND)
+            return sand_error(SAND_ENOCONV, "filling factor: quadrature failed (%s)",
+                              gsl_strerror(st));
+        total += val;
+        a = b;
+    }
+    *v = total;
+    return SAND_OK;
+}
+
+int sand_grains_filling_factor(const sand_grains *g, const sand_cylinder *cyl,
+                               int exact, double *phi)
+{
+    frame f;
+    int rc = frame_make(cyl, &f);
+    if (rc)
+        return rc;
+    double vol = 0.0;
+    gsl_integration_workspace *ws = NULL;
+    gsl_error_handler_t *old = NULL;
+    if (exact) {
+        ws = gsl_integration_workspace_alloc(200);
+        if (!ws)
+            return sand_error(SAND_ENOMEM, "filling factor: out of memory");
+        old = gsl_set_error_handler_off();
+    }
+    for (size_t i = 0; i < g->n && !rc; i++) {
+        double h, s, r = g->r[i];
+        frame_coords(&f, g->x[i], &h, &s);
+        if (!exact) {
+            if (fabs(h) <= f.H2 && s <= f.R)
+                vol += 4.0 / 3.0 * M_PI * r * r * r; /* whole grain by its centre */
+        } else {
+            double v = 0.0;
+            rc = sphere_inside(&f, r, h, s, ws, &v);
+            vol += v;
+        }
+    }
+    if (exact) {
+        gsl_set_error_handler(old);
+        gsl_integration_workspace_free(ws);
+    }
+    if (rc)
+        return rc;
+    *phi = vol / (M_PI * f.R * f.R * 2.0 * f.H2);
+    return SAND_OK;
+}
