@@ -9,7 +9,7 @@ SAND_SIM_SRC =
 SAND_BUILD_SRC = src/build.c src/build_rng.c src/build_aggregate.c \
 	src/build_cylinder.c src/build_internal.h
 # Scenes and outputs.
-SAND_SCENE_SRC = src/scene.c src/scene_builtin.c src/output.c src/xyz.c
+SAND_SCENE_SRC = src/scene.c src/scene_builtin.c src/scene_run.c src/output.c src/xyz.c
 
 src_libsand_a_SOURCES = $(SAND_FOUNDATION_SRC) $(SAND_SIM_SRC) \
 	$(SAND_BUILD_SRC) $(SAND_SCENE_SRC)

@@ -466,6 +466,180 @@ int sand_grains_filling_factor(const sand_grains *g,
 
 /* ================================================================== */
 /* Scenes and outputs (scene.c, output.c).                             */
+#include <stdio.h>
+
+/* What a scene builds. */
+typedef enum {
+    SAND_GEOM_PAIR = 0, /* two grains (or a grain and a wall) approaching */
+    SAND_GEOM_CHAIN,    /* a straight chain at JKR equilibrium, first displaced */
+    SAND_GEOM_PCA,      /* ballistic particle-cluster aggregate (PD08 sect. 3.1) */
+    SAND_GEOM_RBD,      /* random ballistic deposition cake */
+    SAND_GEOM_CCP,      /* cubic close packed block */
+    SAND_GEOM_FILE      /* grains read from an extended XYZ file */
+} sand_geometry_kind;
+
+/* Observables written to the time series beside the energies. */
+enum {
+    SAND_OBS_ENERGIES = 1u << 0,   /* kinetic, potential, dissipated per channel */
+    SAND_OBS_WALL_FORCE = 1u << 1, /* force on each wall along its axis [dyn] */
+    SAND_OBS_CONTACTS = 1u << 2,   /* number of contacts */
+    SAND_OBS_FILLING = 1u << 3,    /* filling factor of the grains between the walls */
+    SAND_OBS_RESPONSE = 1u << 4    /* first-response time of each grain (response.csv) */
+};
+
+#define SAND_SCENE_MAX_WALLS 4
+#define SAND_SCENE_PATH_MAX 1024
+
+/* A wall: a kinematic grain (PD08 uses 100 um ones), placed against the
+ * grains along a coordinate axis and moved at a prescribed speed; the
+ * force on it is recorded, never integrated. radius = SAND_FLAT: a plane. */
+typedef struct sand_scene_wall {
+    double radius; /* [cm], or SAND_FLAT */
+    int axis;      /* 0, 1, 2 = x, y, z */
+    int side;      /* -1: below the grains, +1: above them */
+    double gap;    /* gap between its surface and the outermost grain [cm] */
+    double speed;  /* prescribed speed towards the grains [cm/s] */
+} sand_scene_wall;
+
+/* A fully resolved scene: every field has its value (defaults filled). */
+typedef struct sand_scene {
+    char name[64];
+    char description[256];
+    char source[SAND_SCENE_PATH_MAX]; /* the file, or "builtin:NAME" */
+    uint64_t seed;
+    char material_preset[32]; /* "" when given field by field */
+    sand_material mat;
+    struct {
+        sand_geometry_kind kind;
+        double radius;        /* grain radius [cm] (chain, pca, rbd, ccp, file default) */
+        /* pair */
+        double r1, r2;        /* [cm]; r2 = SAND_FLAT: a flat wall */
+        int r2_wall;          /* grain 2 is a fixed wall, not a free grain */
+        double speed;         /* relative approach speed [cm/s] */
+        double impact;        /* impact parameter [cm] */
+        double gap;           /* initial surface gap [cm]; < 0: overlap (in contact) */
+        /* chain, pca, rbd */
+        long n;               /* number of grains */
+        double displacement;  /* chain: first grain pushed in, units of delta0 */
+        /* rbd */
+        double side;          /* drops fall into the square [0, side)^2 [cm] */
+        int substrate;        /* a drop that misses sticks to the floor z = 0 */
+        /* ccp */
+        long nx, ny, nz;
+        int rotate;           /* turn the block by a random rotation (seed) */
+        /* pca, rbd, ccp, file: cut to an upright cylinder (0 = no cut) */
+        double cut_diameter, cut_height; /* [cm] */
+        /* file */
+        char path[SAND_SCENE_PATH_MAX];  /* resolved against the scene's dir */
+        int path_line;                   /* scene-file line of 'path' */
+    } geometry;
+    int n_walls;
+    sand_scene_wall walls[SAND_SCENE_MAX_WALLS];
+    struct {
+        int normal, roll, slide, twist, asperity, damping;
+        double h_asp;          /* asperity: deformed volume per area [cm] */
+        double yield;          /* asperity: yield strength [dyn/cm^2] */
+        double damp_removed;   /* damping: fraction removed ... */
+        double damp_periods;   /* ... in this many periods (PD08 sect. 2.4) */
+        double damp_c;         /* damping constant [g/s]; > 0 overrides the rule */
+    } channels;
+    struct {
+        double steps_per_period; /* dt = shortest period / this */
+        double dt;               /* [s]; > 0 overrides steps_per_period */
+        double duration;         /* [s] */
+        sand_integrator integrator;
+    } time;
+    unsigned observers;          /* SAND_OBS_* */
+    struct {
+        double csv_interval;     /* [s] between time-series rows; 0: every step */
+        double xyz_interval;     /* [s] between XYZ frames; 0: no frames */
+        int events;              /* write the event log */
+        double response_speed;   /* [cm/s]: a grain responds when its speed first
+                                    exceeds this (observer "response") */
+    } output;
+} sand_scene;
+
+/* The built-in scenes, named after the paper's experiments. */
+typedef struct sand_scene_builtin {
+    const char *name;
+    const char *description; /* one line */
+    const char *text;        /* the scene in scene-file syntax */
+} sand_scene_builtin;
+extern const sand_scene_builtin sand_scene_builtins[]; /* ends with name NULL */
+const sand_scene_builtin *sand_scene_builtin_find(const char *name);
+
+/* Parse a scene file (libconfig syntax), or the text of a scene whose
+ * messages name `source`, then apply overrides "dotted.key=value" (each
+ * validated exactly like the file). On error: SAND_EINVAL / SAND_EIO and
+ * sand_errmsg() is one line "FILE:LINE: field 'x.y': what was expected". */
+int sand_scene_load(sand_scene *s, const char *path, const char *const *sets,
+                    int n_sets);
+int sand_scene_parse(sand_scene *s, const char *text, const char *source,
+                     const char *const *sets, int n_sets);
+/* A builtin name, or else a file path. */
+int sand_scene_open(sand_scene *s, const char *name_or_path,
+                    const char *const *sets, int n_sets);
+/* Print the resolved scene, with units, in scene-file syntax. */
+int sand_scene_print(const sand_scene *s, FILE *fp);
+/* Names of the enum values, as written in scene files. */
+const char *sand_geometry_kind_name(sand_geometry_kind k);
+
+/* Build the scene (scene_run.c): grains from the builders, walls placed
+ * against them, channels, time step; *sim is the caller's to free.
+ * Pair: grain 1 at the origin, grain 2 along +x, velocities along x in
+ * the centre-of-mass frame (grain 1 alone moves when grain 2 is a wall). */
+int sand_scene_build(const sand_scene *s, sand_sim **sim);
+/* Build and run a scene, writing into dir (created if missing):
+ * scene.cfg (the resolved scene), series.csv, events.csv (output.events),
+ * frames.xyz (output.xyz_interval > 0), response.csv (observer
+ * "response"). Each file appears only complete; on any error none of
+ * this run's files appear. progress: a line with an ETA on stderr. */
+int sand_scene_run(const sand_scene *s, const char *dir, int progress);
+
+/* Output files, written under a temporary name in their directory and
+ * renamed into place by sand_file_commit (output.c). */
+typedef struct sand_file {
+    FILE *fp;
+    char path[SAND_SCENE_PATH_MAX];
+    char tmp[SAND_SCENE_PATH_MAX + 32];
+} sand_file;
+int sand_file_open(sand_file *f, const char *dir, const char *name);
+int sand_file_commit(sand_file *f);   /* close, check, rename */
+void sand_file_abort(sand_file *f);   /* close, remove the temporary */
+/* Create a directory and its parents (mkdir -p). */
+int sand_dir_make(const char *dir);
+
+/* What every output header names. */
+typedef struct sand_output_info {
+    const char *scene;
+    uint64_t seed;
+    const char *source;
+} sand_output_info;
+
+/* CSV: leading "# " lines (sand version, scene, seed, units), then one
+ * header row of column names (with units), then rows. numpy reads it with
+ * genfromtxt(f, delimiter=',', names=True). */
+int sand_csv_header(FILE *fp, const sand_output_info *info, const char *what,
+                    int ncol, const char *const *columns);
+int sand_csv_row(FILE *fp, int ncol, const double *values);
+/* The event log: time_s,kind,i,j,energy_erg. */
+int sand_events_header(FILE *fp, const sand_output_info *info);
+/* i: a grain; j >= 0: a grain, j < 0: the wall number -1 - j. */
+int sand_events_row(FILE *fp, double t, const char *kind, long i, long j,
+                    double energy);
+
+/* Extended XYZ (xyz.c): one frame with
+ * Properties=id:I:1:radius:R:1:pos:R:3:velo:R:3:omega:R:3 and Time=. */
+typedef struct sand_xyz_grain {
+    long id;
+    double radius, pos[3], vel[3], omega[3];
+} sand_xyz_grain;
+int sand_xyz_write(FILE *fp, const sand_output_info *info, double t, size_t n,
+                   const sand_xyz_grain *g);
+/* Read the first frame of an extended XYZ file: pos is required; id,
+ * radius (else default_radius), velo, omega optional. *g is malloc'd. */
+int sand_xyz_read(const char *path, double default_radius, size_t *n,
+                  sand_xyz_grain **g);
 /* == end scenes == */
 
 /* The package version string. */

@@ -1,0 +1,222 @@
+/* xyz.c — extended XYZ frames (the format OVITO and ASE read):
+ *   N
+ *   Properties=id:I:1:radius:R:1:pos:R:3:velo:R:3:omega:R:3 Time=t ...
+ *   N lines of columns. */
+#include "config.h"
+#include <errno.h>
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "sand.h"
+
+/* A header value in double quotes, with quotes and backslashes escaped. */
+static void xyz_quoted(FILE *fp, const char *s)
+{
+    fputc('"', fp);
+    for (; s && *s; s++) {
+        if (*s == '"' || *s == '\\') fputc('\\', fp);
+        fputc(*s == '\n' ? ' ' : *s, fp);
+    }
+    fputc('"', fp);
+}
+
+int sand_xyz_write(FILE *fp, const sand_output_info *info, double t, size_t n,
+                   const sand_xyz_grain *g)
+{
+    fprintf(fp, "%zu\n", n);
+    fprintf(fp, "Properties=id:I:1:radius:R:1:pos:R:3:velo:R:3:omega:R:3 "
+                "Time=%.17g pbc=\"F F F\" units=\"cgs: cm cm/s rad/s s\" scene=", t);
+    xyz_quoted(fp, info->scene);
+    fprintf(fp, " seed=%" PRIu64 " version=", info->seed);
+    xyz_quoted(fp, sand_version());
+    fputc('\n', fp);
+    for (size_t k = 0; k < n; k++) {
+        const sand_xyz_grain *q = &g[k];
+        fprintf(fp, "%ld %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                q->id, q->radius, q->pos[0], q->pos[1], q->pos[2], q->vel[0],
+                q->vel[1], q->vel[2], q->omega[0], q->omega[1], q->omega[2]);
+    }
+    return ferror(fp) ? sand_error(SAND_EIO, "write failed") : SAND_OK;
+}
+
+/* One column group of the Properties key. */
+typedef struct {
+    char name[32];
+    char type;
+    int ncol, first;
+} xyz_prop;
+
+#define XYZ_MAX_PROPS 32
+
+/* The value of Properties= on the comment line (NULL if absent). */
+static const char *xyz_properties(const char *line, char *buf, size_t len)
+{
+    const char *p = line;
+    while ((p = strstr(p, "Properties=")) != NULL) {
+        if (p == line || p[-1] == ' ' || p[-1] == '\t') break;
+        p++;
+    }
+    if (!p) return NULL;
+    p += strlen("Properties=");
+    char end = ' ';
+    if (*p == '"') { end = '"'; p++; }
+    size_t k = 0;
+    while (*p && *p != end && *p != '\n' && (end == '"' || *p != '\t') && k + 1 < len)
+        buf[k++] = *p++;
+    buf[k] = '\0';
+    return buf;
+}
+
+static int xyz_parse_props(const char *path, const char *spec, xyz_prop *pr, int *np,
+                           int *ncol)
+{
+    char buf[512];
+    snprintf(buf, sizeof buf, "%s", spec);
+    int n = 0, col = 0;
+    char *save = NULL;
+    char *tok = strtok_r(buf, ":", &save);
+    while (tok) {
+        char *type = strtok_r(NULL, ":", &save);
+        char *cnt = strtok_r(NULL, ":", &save);
+        char *endp;
+        long c = cnt ? strtol(cnt, &endp, 10) : 0;
+        if (!type || !cnt || *endp || c < 1 || strlen(type) != 1 || !strchr("SRIL", type[0]) ||
+            n == XYZ_MAX_PROPS)
+            return sand_error(SAND_EINVAL,
+                              "%s:2: Properties: expected name:type:count triples (type S, R, I or L)",
+                              path);
+        snprintf(pr[n].name, sizeof pr[n].name, "%s", tok);
+        pr[n].type = type[0];
+        pr[n].ncol = (int)c;
+        pr[n].first = col;
+        col += (int)c;
+        n++;
+        tok = strtok_r(NULL, ":", &save);
+    }
+    *np = n;
+    *ncol = col;
+    return SAND_OK;
+}
+
+static const xyz_prop *xyz_find(const xyz_prop *pr, int np, const char *name, char type, int ncol)
+{
+    for (int k = 0; k < np; k++)
+        if (strcmp(pr[k].name, name) == 0 && pr[k].type == type && pr[k].ncol == ncol)
+            return &pr[k];
+    return NULL;
+}
+
+/* Read one line of any length into *buf. */
+static int xyz_getline(FILE *fp, char **buf, size_t *cap)
+{
+    return getline(buf, cap, fp) >= 0;
+}
+
+int sand_xyz_read(const char *path, double default_radius, size_t *n_out,
+                  sand_xyz_grain **g_out)
+{
+    *n_out = 0;
+    *g_out = NULL;
+    FILE *fp = fopen(path, "r");
+    if (!fp) return sand_error(SAND_EIO, "%s: cannot open: %s", path, strerror(errno));
+    char *line = NULL;
+    size_t cap = 0;
+    int rc = SAND_OK;
+    sand_xyz_grain *g = NULL;
+    char **tok = NULL;
+    char *endp;
+    if (!xyz_getline(fp, &line, &cap)) {
+        rc = sand_error(SAND_EINVAL, "%s:1: expected the number of grains, found end of file", path);
+        goto out;
+    }
+    long n = strtol(line, &endp, 10);
+    while (*endp == ' ' || *endp == '\t' || *endp == '\n' || *endp == '\r') endp++;
+    if (endp == line || *endp || n < 1 || n > 100000000) {
+        rc = sand_error(SAND_EINVAL, "%s:1: expected the number of grains (an integer >= 1)", path);
+        goto out;
+    }
+    if (!xyz_getline(fp, &line, &cap)) {
+        rc = sand_error(SAND_EINVAL, "%s:2: expected the comment line, found end of file", path);
+        goto out;
+    }
+    xyz_prop pr[XYZ_MAX_PROPS];
+    int np = 0, ncol = 0;
+    char spec[512];
+    if (!xyz_properties(line, spec, sizeof spec))
+        snprintf(spec, sizeof spec, "species:S:1:pos:R:3"); /* plain XYZ */
+    if ((rc = xyz_parse_props(path, spec, pr, &np, &ncol))) goto out;
+    const xyz_prop *p_pos = xyz_find(pr, np, "pos", 'R', 3);
+    const xyz_prop *p_id = xyz_find(pr, np, "id", 'I', 1);
+    const xyz_prop *p_rad = xyz_find(pr, np, "radius", 'R', 1);
+    const xyz_prop *p_vel = xyz_find(pr, np, "velo", 'R', 3);
+    const xyz_prop *p_om = xyz_find(pr, np, "omega", 'R', 3);
+    if (!p_pos) {
+        rc = sand_error(SAND_EINVAL, "%s:2: Properties: expected a column group pos:R:3", path);
+        goto out;
+    }
+    if (!p_rad && !(default_radius > 0)) {
+        rc = sand_error(SAND_EINVAL, "%s:2: Properties: no radius:R:1 column and no default radius", path);
+        goto out;
+    }
+    g = calloc((size_t)n, sizeof *g);
+    tok = malloc((size_t)ncol * sizeof *tok);
+    if (!g || !tok) { rc = sand_error(SAND_ENOMEM, "%s: out of memory", path); goto out; }
+    for (long k = 0; k < n; k++) {
+        long lineno = k + 3;
+        if (!xyz_getline(fp, &line, &cap)) {
+            rc = sand_error(SAND_EINVAL, "%s:%ld: expected %ld grain lines, found end of file", path,
+                            lineno, n);
+            goto out;
+        }
+        int nt = 0;
+        char *save = NULL;
+        for (char *t = strtok_r(line, " \t\r\n", &save); t; t = strtok_r(NULL, " \t\r\n", &save)) {
+            if (nt == ncol) { nt++; break; }
+            tok[nt++] = t;
+        }
+        if (nt != ncol) {
+            rc = sand_error(SAND_EINVAL, "%s:%ld: expected %d columns, found %s%d", path, lineno,
+                            ncol, nt > ncol ? "more than " : "", nt > ncol ? ncol : nt);
+            goto out;
+        }
+        /* Every numeric column is checked, used or not. */
+        for (int q = 0; q < np; q++) {
+            if (pr[q].type == 'S') continue;
+            for (int c = 0; c < pr[q].ncol; c++) {
+                const char *t = tok[pr[q].first + c];
+                errno = 0;
+                if (pr[q].type == 'R') (void)strtod(t, &endp);
+                else (void)strtol(t, &endp, 10);
+                if (endp == t || *endp || errno == ERANGE) {
+                    rc = sand_error(SAND_EINVAL, "%s:%ld: column '%s': expected %s, found '%s'",
+                                    path, lineno, pr[q].name,
+                                    pr[q].type == 'R' ? "a number" : "an integer", t);
+                    goto out;
+                }
+            }
+        }
+        sand_xyz_grain *q = &g[k];
+        q->id = p_id ? strtol(tok[p_id->first], NULL, 10) : k;
+        q->radius = p_rad ? strtod(tok[p_rad->first], NULL) : default_radius;
+        for (int c = 0; c < 3; c++) {
+            q->pos[c] = strtod(tok[p_pos->first + c], NULL);
+            q->vel[c] = p_vel ? strtod(tok[p_vel->first + c], NULL) : 0.0;
+            q->omega[c] = p_om ? strtod(tok[p_om->first + c], NULL) : 0.0;
+        }
+        if (!(q->radius > 0)) {
+            rc = sand_error(SAND_EINVAL, "%s:%ld: column 'radius': expected a radius > 0 cm", path,
+                            lineno);
+            goto out;
+        }
+    }
+    *n_out = (size_t)n;
+    *g_out = g;
+    g = NULL;
+out:
+    free(tok);
+    free(g);
+    free(line);
+    fclose(fp);
+    return rc;
+}
