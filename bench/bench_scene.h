@@ -1,0 +1,85 @@
+/* bench_scene.h — the benchmark's scene, shared by both sides: a PCA of
+ * N grains of 0.6 um silica, each with a small random velocity (uniform in
+ * +-V0 per component, from the same seed), dt = period / 50. */
+#ifndef SAND_BENCH_SCENE_H
+#define SAND_BENCH_SCENE_H
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "sand.h"
+
+#define BENCH_RADIUS 0.6e-4      /* [cm] PD08's grains */
+#define BENCH_V0 1.0             /* [cm/s] well below v_crit ~ 18 cm/s: the aggregate holds */
+#define BENCH_STEPS_PER_PERIOD 50.0 /* as SAND_STEPS_PER_PERIOD_DEFAULT */
+
+typedef struct bench_scene {
+    size_t n;
+    uint64_t seed;
+    double r, dt;
+    sand_material mat;
+    sand_pair pair;
+    sand_grains grains;
+    double (*v)[3];
+} bench_scene;
+
+static inline int bench_parse_size(const char *s, const char *what, unsigned long long *out)
+{
+    char *end;
+    errno = 0;
+    unsigned long long v = strtoull(s, &end, 10);
+    if (errno || end == s || *end || s[0] == '-') {
+        fprintf(stderr, "bench: %s must be a non-negative integer, got '%s'\n", what, s);
+        return 2;
+    }
+    *out = v;
+    return 0;
+}
+
+static inline int bench_scene_parse(const char *n, const char *seed, bench_scene *sc)
+{
+    unsigned long long nn, ss;
+    if (bench_parse_size(n, "N", &nn) || bench_parse_size(seed, "SEED", &ss))
+        return 2;
+    if (nn < 2) {
+        fprintf(stderr, "bench: N must be >= 2\n");
+        return 2;
+    }
+    sc->n = (size_t)nn;
+    sc->seed = ss;
+    return 0;
+}
+
+static inline int bench_scene_build(bench_scene *sc)
+{
+    sc->r = BENCH_RADIUS;
+    sc->v = NULL;
+    sand_grains_init(&sc->grains);
+    int rc = sand_material_preset("silica", &sc->mat);
+    if (!rc)
+        rc = sand_pair_init(&sc->pair, &sc->mat, sc->r, sc->r);
+    if (!rc)
+        rc = sand_build_pca(&sc->grains, &sc->mat, sc->r, sc->n, sc->seed);
+    if (rc)
+        return rc;
+    sc->dt = sc->pair.period / BENCH_STEPS_PER_PERIOD;
+    sc->v = malloc(sc->n * sizeof *sc->v);
+    if (!sc->v)
+        return sand_error(SAND_ENOMEM, "bench: out of memory");
+    sand_rng rng;
+    sand_rng_seed(&rng, sc->seed ^ 0x5eedULL);
+    for (size_t i = 0; i < sc->n; i++)
+        for (int k = 0; k < 3; k++)
+            sc->v[i][k] = BENCH_V0 * (2 * sand_rng_uniform(&rng) - 1);
+    return SAND_OK;
+}
+
+static inline void bench_scene_free(bench_scene *sc)
+{
+    sand_grains_free(&sc->grains);
+    free(sc->v);
+    sc->v = NULL;
+}
+
+#endif
