@@ -1,0 +1,214 @@
+/* ode.c — the two-body normal-contact ODE on CVODE (see ode.h for the
+ * formulation and the choice of method). */
+#include "config.h"
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "ode.h"
+
+/* Right-hand side (ode.h): free flight or JKR contact with damping. */
+static int ode_rhs(sunrealtype t, N_Vector yv, N_Vector ydot, void *data)
+{
+    (void)t;
+    ref_ode *o = data;
+    const sunrealtype *y = N_VGetArrayPointer(yv);
+    sunrealtype *f = N_VGetArrayPointer(ydot);
+    double v = y[REF_V];
+    f[REF_DELTA] = v;
+    if (!o->in_contact) {
+        f[REF_V] = 0.0;
+        f[REF_D] = 0.0;
+        return 0;
+    }
+    double yy = ref_curve_y(&o->curve, y[REF_DELTA] + o->offset);
+    if (!isfinite(yy)) return 1;                 /* recoverable: CVODE cuts the step */
+    double F = ref_curve_force_y(&o->curve, yy);
+    f[REF_V] = -(F + o->c * v) / o->mu;          /* mu v' = -F - c v (PD08 eqs. 11, 13) */
+    f[REF_D] = o->c * v * v;                     /* power of the damping force */
+    return 0;
+}
+
+/* Analytic Jacobian. dF/d delta diverges at pull-off; it is clipped at
+ * 1e3 k_n there (Newton needs only an approximation, and an unbounded
+ * negative stiffness would make I - gamma J singular). */
+static int ode_jac(sunrealtype t, N_Vector yv, N_Vector fy, SUNMatrix J,
+                   void *data, N_Vector t1, N_Vector t2, N_Vector t3)
+{
+    (void)t; (void)fy; (void)t1; (void)t2; (void)t3;
+    ref_ode *o = data;
+    const sunrealtype *y = N_VGetArrayPointer(yv);
+    SUNMatZero(J);
+    SM_ELEMENT_D(J, REF_DELTA, REF_V) = 1.0;
+    if (!o->in_contact) return 0;
+    double k = ref_curve_stiffness_y(&o->curve, ref_curve_y(&o->curve, y[REF_DELTA] + o->offset));
+    double kmax = 1e3 * o->cfg->pair.k_n;
+    if (!(fabs(k) <= kmax)) k = copysign(kmax, isnan(k) ? -1.0 : k);
+    SM_ELEMENT_D(J, REF_V, REF_DELTA) = -k / o->mu;
+    SM_ELEMENT_D(J, REF_V, REF_V) = -o->c / o->mu;
+    SM_ELEMENT_D(J, REF_D, REF_V) = 2.0 * o->c * y[REF_V];
+    return 0;
+}
+
+/* Root functions of each phase. */
+static int ode_roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *data)
+{
+    (void)t;
+    ref_ode *o = data;
+    const sunrealtype *y = N_VGetArrayPointer(yv);
+    if (o->roots == REF_ROOTS_TOUCH) {
+        g[0] = y[REF_DELTA] + o->offset;          /* touch at delta = 0 */
+    } else if (o->roots == REF_ROOTS_CONTACT) {
+        g[0] = y[REF_V];                          /* turning points */
+        g[1] = y[REF_DELTA] + o->offset + o->curve.delta_c; /* pull-off at -delta_c */
+    }
+    return 0;
+}
+
+static void ode_errh(int code, const char *module, const char *fn, char *msg, void *data)
+{
+    ref_ode *o = data;
+    if (code < 0)
+        snprintf(o->cv_msg, sizeof o->cv_msg, "%s %s: %s", module, fn, msg);
+}
+
+static int cv_check(ref_ode *o, int flag, const char *call)
+{
+    if (flag >= 0) return SAND_OK;
+    return sand_error(SAND_ENOCONV, "reference: %s failed (flag %d)%s%s", call, flag,
+                      o->cv_msg[0] ? ": " : "", o->cv_msg);
+}
+
+#define CV(call) do { int fl_ = (call); if (fl_ < 0) return cv_check(o, fl_, #call); } while (0)
+
+static int ode_set_roots(ref_ode *o, ref_roots roots)
+{
+    o->roots = roots;
+    if (roots == REF_ROOTS_TOUCH) {
+        int dir[1] = {+1};
+        CV(CVodeRootInit(o->cvode, 1, ode_roots));
+        CV(CVodeSetRootDirection(o->cvode, dir));
+    } else if (roots == REF_ROOTS_CONTACT) {
+        int dir[2] = {0, -1};
+        CV(CVodeRootInit(o->cvode, 2, ode_roots));
+        CV(CVodeSetRootDirection(o->cvode, dir));
+    } else {
+        CV(CVodeRootInit(o->cvode, 0, NULL));
+    }
+    return SAND_OK;
+}
+
+int ref_ode_init(ref_ode *o, const sandref_config *cfg, double offset, double t0,
+                 const double y0[REF_NEQ], const double scale[REF_NEQ],
+                 double t_stop)
+{
+    memset(o, 0, sizeof *o);
+    o->cfg = cfg;
+    o->offset = offset;
+    o->mu = cfg->pair.mu;
+    o->c = cfg->damp_c;
+    int rc = ref_curve_init(&o->curve, &cfg->pair);
+    if (rc) return rc;
+    if (SUNContext_Create(NULL, &o->sunctx) != 0)
+        return sand_error(SAND_ENOMEM, "reference: SUNContext_Create failed");
+    o->y = N_VNew_Serial(REF_NEQ, o->sunctx);
+    o->atol = N_VNew_Serial(REF_NEQ, o->sunctx);
+    if (!o->y || !o->atol) return sand_error(SAND_ENOMEM, "reference: N_VNew_Serial failed");
+    double atol = cfg->atol > 0 ? cfg->atol : cfg->rtol;
+    for (int i = 0; i < REF_NEQ; i++) {
+        NV_Ith_S(o->y, i) = y0[i];
+        NV_Ith_S(o->atol, i) = atol * scale[i];
+    }
+    NV_Ith_S(o->y, REF_DELTA) -= offset;
+    o->cvode = CVodeCreate(CV_ADAMS, o->sunctx);
+    if (!o->cvode) return sand_error(SAND_ENOMEM, "reference: CVodeCreate failed");
+    CV(CVodeSetErrHandlerFn(o->cvode, ode_errh, o));
+    CV(CVodeInit(o->cvode, ode_rhs, t0, o->y));
+    CV(CVodeSetUserData(o->cvode, o));
+    CV(CVodeSVtolerances(o->cvode, cfg->rtol, o->atol));
+    o->A = SUNDenseMatrix(REF_NEQ, REF_NEQ, o->sunctx);
+    if (!o->A) return sand_error(SAND_ENOMEM, "reference: SUNDenseMatrix failed");
+    o->LS = SUNLinSol_Dense(o->y, o->A, o->sunctx);
+    if (!o->LS) return sand_error(SAND_ENOMEM, "reference: SUNLinSol_Dense failed");
+    CV(CVodeSetLinearSolver(o->cvode, o->LS, o->A));
+    CV(CVodeSetJacFn(o->cvode, ode_jac));
+    CV(CVodeSetMaxNumSteps(o->cvode, 100000000L));
+    CV(CVodeSetMaxConvFails(o->cvode, 50));
+    CV(CVodeSetMaxErrTestFails(o->cvode, 50));
+    CV(CVodeSetNoInactiveRootWarn(o->cvode));
+    o->t_stop = t_stop;
+    CV(CVodeSetStopTime(o->cvode, t_stop));
+    return ode_set_roots(o, REF_ROOTS_TOUCH);
+}
+
+void ref_ode_free(ref_ode *o)
+{
+    if (o->cvode) CVodeFree(&o->cvode);
+    if (o->LS) SUNLinSolFree(o->LS);
+    if (o->A) SUNMatDestroy(o->A);
+    if (o->y) N_VDestroy(o->y);
+    if (o->atol) N_VDestroy(o->atol);
+    if (o->sunctx) SUNContext_Free(&o->sunctx);
+    ref_curve_free(&o->curve);
+    memset(o, 0, sizeof *o);
+}
+
+int ref_ode_restart(ref_ode *o, double t, const double y[REF_NEQ],
+                    int in_contact, ref_roots roots)
+{
+    long ns, nf;
+    ref_ode_stats(o, &ns, &nf);                  /* CVodeReInit zeroes the counters */
+    o->nsteps_done = ns;
+    o->nrhs_done = nf;
+    for (int i = 0; i < REF_NEQ; i++) NV_Ith_S(o->y, i) = y[i];
+    NV_Ith_S(o->y, REF_DELTA) -= o->offset;
+    o->in_contact = in_contact;
+    CV(CVodeReInit(o->cvode, t, o->y));
+    CV(CVodeSetStopTime(o->cvode, o->t_stop));  /* cleared by some versions' ReInit */
+    return ode_set_roots(o, roots);
+}
+
+int ref_ode_advance(ref_ode *o, double tout, double *t, double y[REF_NEQ],
+                    int *root, int *dir)
+{
+    sunrealtype tret;
+    *root = -1;
+    *dir = 0;
+    int flag = CVode(o->cvode, tout, o->y, &tret, CV_NORMAL);
+    if (flag < 0) return cv_check(o, flag, "CVode");
+    *t = tret;
+    for (int i = 0; i < REF_NEQ; i++) y[i] = NV_Ith_S(o->y, i);
+    y[REF_DELTA] += o->offset;
+    if (flag == CV_ROOT_RETURN) {
+        int found[2] = {0, 0};
+        CV(CVodeGetRootInfo(o->cvode, found));
+        int n = o->roots == REF_ROOTS_CONTACT ? 2 : 1;
+        /* Pull-off takes precedence if both are found in one step. */
+        for (int i = n - 1; i >= 0; i--)
+            if (found[i]) { *root = i; *dir = found[i]; break; }
+    }
+    return SAND_OK;
+}
+
+int ref_ode_state_at(ref_ode *o, double t, double y[REF_NEQ])
+{
+    CV(CVodeGetDky(o->cvode, t, 0, o->y));
+    for (int i = 0; i < REF_NEQ; i++) y[i] = NV_Ith_S(o->y, i);
+    y[REF_DELTA] += o->offset;
+    return SAND_OK;
+}
+
+void ref_ode_stats(ref_ode *o, long *nsteps, long *nrhs)
+{
+    long a = 0, b = 0;
+    if (o->cvode) {
+        CVodeGetNumSteps(o->cvode, &a);
+        CVodeGetNumRhsEvals(o->cvode, &b);
+    }
+    *nsteps = o->nsteps_done + a;
+    *nrhs = o->nrhs_done + b;
+}
+
+double ref_ode_energy(ref_ode *o, double delta)
+{
+    return ref_curve_energy_y(&o->curve, ref_curve_y(&o->curve, delta));
+}
