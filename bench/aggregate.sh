@@ -30,7 +30,7 @@ OMP_NUM_THREADS=1
 export OMP_NUM_THREADS
 
 if [ -n "$LMP" ]; then
-    lver=$("$LMP" -h 2>/dev/null | sed -n 's/^Large-scale.* - \(.*\)$/\1/p' | head -1)
+    lver=$("$LMP" -h 2>/dev/null | sed -n 's/^Large-scale Atomic.Molecular Massively Parallel Simulator - //p' | head -1)
 else
     lver="not found"
 fi
