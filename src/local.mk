@@ -4,7 +4,8 @@ include_HEADERS += src/sand.h
 # Foundation: materials, the JKR law, asperities.
 SAND_FOUNDATION_SRC = src/error.c src/material.c src/jkr.c src/plastic.c
 # Simulation engine.
-SAND_SIM_SRC =
+SAND_SIM_SRC = src/sim.c src/contact.c src/integrate.c src/cells.c
+noinst_HEADERS += src/sim_internal.h
 # Scene builders.
 SAND_BUILD_SRC = src/build.c src/build_rng.c src/build_aggregate.c \
 	src/build_cylinder.c src/build_internal.h

@@ -291,6 +291,8 @@ typedef struct sand_counts {
     uint64_t tangential_evals;  /* rolling/sliding/twisting spring evaluations */
     uint64_t made, broken, roll_slips, slide_slips, twist_slips, asperity_hits;
     uint64_t neighbor_builds;   /* cell-list rebuilds of the neighbour list */
+    uint64_t energy_clamps;     /* event corrections that asked for more energy
+                                   than the pair had (left in the balance) */
 } sand_counts;
 
 sand_sim *sand_sim_alloc(const sand_material *m);   /* NULL + sand_errmsg on failure */

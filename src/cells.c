@@ -1,0 +1,199 @@
+/* cells.c — neighbour search: a cell list over the grains' bounding box
+ * builds a Verlet neighbour list (pairs within r_i + r_j + skin), rebuilt
+ * only when some grain or wall has moved more than skin/2 since. Walls are
+ * huge: each keeps its own list of nearby grains, found by a direct scan. */
+#include "config.h"
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "sim_internal.h"
+
+static int grow(void **p, size_t *cap, size_t need, size_t size)
+{
+    if (need <= *cap) return SAND_OK;
+    size_t nc = *cap ? *cap : 64;
+    while (nc < need) nc *= 2;
+    void *q = realloc(*p, nc * size);
+    if (!q) return sand_error(SAND_ENOMEM, "out of memory (%zu x %zu bytes)", nc, size);
+    *p = q;
+    *cap = nc;
+    return SAND_OK;
+}
+
+/* Re-attach each live contact to its entry in the new lists. */
+static void contacts_reattach(sand_sim *sim)
+{
+    for (size_t k = 0; k < sim->nc; k++) {
+        sim_contact *c = &sim->c[k];
+        size_t i = c->pub.i, j = c->pub.j;
+        c->nb = -1;
+        if (c->pub.j_is_wall) {
+            /* wnb_i is sorted within a wall: bisect. */
+            size_t lo = sim->wnb_start[j], hi = sim->wnb_start[j + 1];
+            while (lo < hi) {
+                size_t mid = lo + (hi - lo) / 2;
+                if (sim->wnb_i[mid] < i) lo = mid + 1; else hi = mid;
+            }
+            if (lo < sim->wnb_start[j + 1] && sim->wnb_i[lo] == i) {
+                c->nb = (long)lo;
+                sim->wnb_c[lo] = (long)k;
+            }
+        } else {
+            for (size_t e = sim->nb_start[i]; e < sim->nb_start[i + 1]; e++)
+                if (sim->nb_j[e] == j) {
+                    c->nb = (long)e;
+                    sim->nb_c[e] = (long)k;
+                    break;
+                }
+        }
+    }
+}
+
+int sim_neighbors_build(sand_sim *sim)
+{
+    size_t n = sim->n;
+    int rc;
+    sim->counts.neighbor_builds++;
+    double rmax = 0, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t i = 0; i < n; i++) {
+        const sand_grain *g = &sim->g[i];
+        if (g->r > rmax) rmax = g->r;
+        for (int k = 0; k < 3; k++) {
+            if (g->x[k] < lo[k]) lo[k] = g->x[k];
+            if (g->x[k] > hi[k]) hi[k] = g->x[k];
+        }
+    }
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(lo[k]) || !isfinite(hi[k])) {
+            if (n == 0) { lo[k] = hi[k] = 0; continue; }
+            return sand_error(SAND_EUNSTABLE,
+                              "a grain position is not finite at step %llu (t = %g s): "
+                              "raise steps_per_period (now %g) or lower the impact speed",
+                              (unsigned long long)sim->step, sim->t, sim->steps_per_period);
+        }
+    /* Cells at least as wide as the largest cutoff, at most ~2n of them. */
+    double h = 2.0 * rmax + sim->skin;
+    size_t nx[3];
+    for (;;) {
+        double cells = 1.0;
+        for (int k = 0; k < 3; k++) {
+            nx[k] = (size_t)((hi[k] - lo[k]) / h) + 1;
+            cells *= (double)nx[k];
+        }
+        if (cells <= 2.0 * (double)n + 64.0) break;
+        h *= 1.26;
+    }
+    size_t ncell = nx[0] * nx[1] * nx[2];
+    if ((rc = grow((void **)&sim->cell_head, &sim->ncell_cap, ncell, sizeof(size_t)))) return rc;
+    if ((rc = grow((void **)&sim->cell_next, &sim->cell_next_cap, n + 1, sizeof(size_t)))) return rc;
+    if ((rc = grow((void **)&sim->cell_of, &sim->cell_of_cap, n + 1, sizeof(size_t)))) return rc;
+    size_t *cell_of = sim->cell_of;
+    const size_t NONE = (size_t)-1;
+    for (size_t c = 0; c < ncell; c++) sim->cell_head[c] = NONE;
+    for (size_t i = n; i-- > 0;) {
+        size_t c3[3];
+        for (int k = 0; k < 3; k++) {
+            size_t ck = (size_t)((sim->g[i].x[k] - lo[k]) / h);
+            c3[k] = ck < nx[k] ? ck : nx[k] - 1;
+        }
+        size_t c = (c3[2] * nx[1] + c3[1]) * nx[0] + c3[0];
+        cell_of[i] = c;
+        sim->cell_next[i] = sim->cell_head[c];
+        sim->cell_head[c] = i;
+    }
+    /* Pairs j > i within r_i + r_j + skin, grouped by i. */
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++) {
+        sim->nb_start[i] = m;
+        const sand_grain *gi = &sim->g[i];
+        size_t c = cell_of[i];
+        long cx = (long)(c % nx[0]), cy = (long)((c / nx[0]) % nx[1]), cz = (long)(c / (nx[0] * nx[1]));
+        for (long dz = -1; dz <= 1; dz++) {
+            long z = cz + dz;
+            if (z < 0 || z >= (long)nx[2]) continue;
+            for (long dy = -1; dy <= 1; dy++) {
+                long y = cy + dy;
+                if (y < 0 || y >= (long)nx[1]) continue;
+                for (long dx = -1; dx <= 1; dx++) {
+                    long x = cx + dx;
+                    if (x < 0 || x >= (long)nx[0]) continue;
+                    size_t cc = ((size_t)z * nx[1] + (size_t)y) * nx[0] + (size_t)x;
+                    for (size_t j = sim->cell_head[cc]; j != NONE; j = sim->cell_next[j]) {
+                        if (j <= i) continue;
+                        const sand_grain *gj = &sim->g[j];
+                        double d0 = gj->x[0] - gi->x[0], d1 = gj->x[1] - gi->x[1],
+                               d2 = gj->x[2] - gi->x[2];
+                        double cut = gi->r + gj->r + sim->skin;
+                        if (d0 * d0 + d1 * d1 + d2 * d2 > cut * cut) continue;
+                        if (m >= sim->nb_cap) {
+                            size_t cap = sim->nb_cap, cap2 = sim->nb_cap;
+                            if ((rc = grow((void **)&sim->nb_j, &cap, m + 1, sizeof *sim->nb_j)) ||
+                                (rc = grow((void **)&sim->nb_c, &cap2, m + 1, sizeof *sim->nb_c)))
+                                return rc;
+                            sim->nb_cap = cap;
+                        }
+                        sim->nb_j[m] = j;
+                        sim->nb_c[m] = -1;
+                        m++;
+                    }
+                }
+            }
+        }
+    }
+    sim->nb_start[n] = m;
+    sim->nb_n = m;
+    /* Wall lists: grains within r_i + R_wall + skin, in index order. */
+    size_t mw = 0;
+    for (size_t w = 0; w < sim->nw; w++) {
+        sim->wnb_start[w] = mw;
+        const sand_wall *wl = &sim->w[w];
+        for (size_t i = 0; i < n; i++) {
+            const sand_grain *gi = &sim->g[i];
+            double d0 = wl->x[0] - gi->x[0], d1 = wl->x[1] - gi->x[1], d2 = wl->x[2] - gi->x[2];
+            double cut = gi->r + wl->r + sim->skin;
+            if (d0 * d0 + d1 * d1 + d2 * d2 > cut * cut) continue;
+            if (mw >= sim->wnb_cap) {
+                size_t cap = sim->wnb_cap, cap2 = sim->wnb_cap;
+                if ((rc = grow((void **)&sim->wnb_i, &cap, mw + 1, sizeof *sim->wnb_i)) ||
+                    (rc = grow((void **)&sim->wnb_c, &cap2, mw + 1, sizeof *sim->wnb_c)))
+                    return rc;
+                sim->wnb_cap = cap;
+            }
+            sim->wnb_i[mw] = i;
+            sim->wnb_c[mw] = -1;
+            mw++;
+        }
+    }
+    sim->wnb_start[sim->nw] = mw;
+    sim->wnb_n = mw;
+    for (size_t i = 0; i < n; i++) memcpy(sim->x_built[i], sim->g[i].x, sizeof sim->x_built[i]);
+    for (size_t w = 0; w < sim->nw; w++) memcpy(sim->xw_built[w], sim->w[w].x, sizeof sim->xw_built[w]);
+    contacts_reattach(sim);
+    for (size_t k = 0; k < sim->nc; k++)
+        if (sim->c[k].nb < 0)
+            return sand_error(SAND_EUNSTABLE,
+                              "contact %zu-%zu moved out of the neighbour list in one step "
+                              "(t = %g s): raise steps_per_period (now %g)",
+                              sim->c[k].pub.i, sim->c[k].pub.j, sim->t, sim->steps_per_period);
+    return SAND_OK;
+}
+
+int sim_neighbors_maybe_build(sand_sim *sim)
+{
+    /* Rebuild when the largest displacement since the build exceeds skin/2. */
+    double lim = 0.25 * sim->skin * sim->skin, worst = 0;
+    for (size_t i = 0; i < sim->n; i++) {
+        const double *x = sim->g[i].x, *b = sim->x_built[i];
+        double d0 = x[0] - b[0], d1 = x[1] - b[1], d2 = x[2] - b[2];
+        double d = d0 * d0 + d1 * d1 + d2 * d2;
+        if (d > worst) worst = d;
+    }
+    for (size_t w = 0; w < sim->nw; w++) {
+        const double *x = sim->w[w].x, *b = sim->xw_built[w];
+        double d0 = x[0] - b[0], d1 = x[1] - b[1], d2 = x[2] - b[2];
+        double d = d0 * d0 + d1 * d1 + d2 * d2;
+        if (d > worst) worst = d;
+    }
+    if (worst > lim || !(worst == worst)) return sim_neighbors_build(sim);
+    return SAND_OK;
+}

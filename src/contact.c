@@ -1,0 +1,564 @@
+/* contact.c — one contact: normal JKR force, damping, the rolling, sliding
+ * and twisting springs with their inelastic limits, contact formation and
+ * breaking, and the energy corrections that make those two events exact. */
+#include "config.h"
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "sim_internal.h"
+
+static inline double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static inline void cross3(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static inline void normalize3(double a[3])
+{
+    double s = 1.0 / sqrt(dot3(a, a));
+    a[0] *= s; a[1] *= s; a[2] *= s;
+}
+
+/* Turn n by the rotation w dt with the Cayley map (orthogonal, second
+ * order): n' = n + 2/(1+|b|^2) (b x n + b x (b x n)), b = w dt / 2. */
+void sim_rotate(double n[3], const double w[3], double dt)
+{
+    double b[3] = {0.5 * dt * w[0], 0.5 * dt * w[1], 0.5 * dt * w[2]};
+    double bn[3], bbn[3];
+    cross3(b, n, bn);
+    cross3(b, bn, bbn);
+    double s = 2.0 / (1.0 + dot3(b, b));
+    for (int k = 0; k < 3; k++) n[k] += s * (bn[k] + bbn[k]);
+}
+
+static int grow(void **p, size_t *cap, size_t need, size_t size)
+{
+    if (need <= *cap) return SAND_OK;
+    size_t nc = *cap ? *cap : 64;
+    while (nc < need) nc *= 2;
+    void *q = realloc(*p, nc * size);
+    if (!q) return sand_error(SAND_ENOMEM, "out of memory (%zu x %zu bytes)", nc, size);
+    *p = q;
+    *cap = nc;
+    return SAND_OK;
+}
+
+int sim_event_push(sand_sim *sim, sand_event_kind kind, size_t i, size_t j,
+                   int j_is_wall, double energy)
+{
+    if (!(sim->ev_mask & (1u << kind))) return SAND_OK;
+    int rc = grow((void **)&sim->ev, &sim->capev, sim->nev + 1, sizeof *sim->ev);
+    if (rc) return rc;
+    sim->ev[sim->nev++] = (sand_event){kind, sim->t, sim->step, i, j, j_is_wall, energy};
+    return SAND_OK;
+}
+
+static int fix_push(sand_sim *sim, const sim_fix *f)
+{
+    int rc = grow((void **)&sim->fix, &sim->capfix, sim->nfix + 1, sizeof *sim->fix);
+    if (rc) return rc;
+    sim->fix[sim->nfix++] = *f;
+    return SAND_OK;
+}
+
+/* Velocities of the two bodies of a contact. */
+static inline const double *vel_j(const sand_sim *sim, size_t j, int wall)
+{
+    return wall ? sim->w[j].v : sim->g[j].v;
+}
+
+static inline const double *pos_j(const sand_sim *sim, size_t j, int wall)
+{
+    return wall ? sim->w[j].x : sim->g[j].x;
+}
+
+/* Weights of the old and new force in the work the integrator does over
+ * one drift: velocity Verlet is the trapezoid rule, symplectic Euler the
+ * left point (the kick before the drift). */
+static inline void work_weights(const sand_sim *sim, double *w0, double *w1)
+{
+    if (sim->integ == SAND_INT_EULER) { *w0 = 1.0; *w1 = 0.0; }
+    else { *w0 = 0.5; *w1 = 0.5; }
+}
+
+/* Tangential spring energies of a contact (W07): rolling k_r |xi|^2 / 2,
+ * sliding k_s |zeta|^2 / 2, twisting k_t phi^2 / 2. */
+static void tangential_state(const sim_contact *c, double ri, double rj,
+                             double *Ur, double *Us, double *Ut, double xi[3],
+                             double zeta[3])
+{
+    const sand_pair *p = &c->pc->p;
+    const sand_contact *q = &c->pub;
+    double d[3];
+    for (int k = 0; k < 3; k++) {
+        xi[k] = p->R * (q->n1[k] + q->n2[k]);   /* W07: xi = R (n1 + n2) */
+        d[k] = ri * q->n1[k] - rj * q->n2[k];
+    }
+    double dn = dot3(d, q->n);
+    for (int k = 0; k < 3; k++) zeta[k] = d[k] - dn * q->n[k]; /* W07: sliding displacement */
+    *Ur = 0.5 * p->k_roll * dot3(xi, xi);
+    *Us = 0.5 * p->k_slide * dot3(zeta, zeta);
+    *Ut = 0.5 * p->k_twist * q->phi * q->phi;
+}
+
+/* Forces and torques of the contact at its current state; the pointers
+ * have been turned with the grains. Returns the events it emits through
+ * sim. fi, ti: force/torque on i; fj, tj: on j (a wall's are recorded). */
+static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double rj,
+                              double L, double fi[3], double ti[3], double fj[3],
+                              double tj[3])
+{
+    const sand_pair *p = &c->pc->p;
+    sand_contact *q = &c->pub;
+    unsigned ch = sim->channels;
+    double Ur, Us, Ut, xi[3], zeta[3];
+    sim->counts.tangential_evals++;
+    tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta);
+    int rc = SAND_OK;
+
+    if ((ch & SAND_CH_ROLL) && dot3(xi, xi) > p->xi_roll * p->xi_roll) {
+        /* Rolling limit (DT97, W07): move both pointers back so that
+         * |xi| = xi_crit, with r_i e_i = r_j e_j so that zeta is unchanged. */
+        double x = sqrt(dot3(xi, xi)), f = 1.0 - p->xi_roll / x;
+        double before = Ur + ((ch & SAND_CH_SLIDE) ? Us : 0.0);
+        for (int k = 0; k < 3; k++) {
+            q->n1[k] -= f * xi[k] / ri;
+            q->n2[k] -= f * xi[k] / rj;
+        }
+        normalize3(q->n1);
+        normalize3(q->n2);
+        tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta);
+        double lost = before - (Ur + ((ch & SAND_CH_SLIDE) ? Us : 0.0));
+        sim->e.diss_roll += lost;
+        sim->counts.roll_slips++;
+        rc = sim_event_push(sim, SAND_EV_ROLL, q->i, q->j, q->j_is_wall, lost);
+        if (rc) return rc;
+    }
+    if ((ch & SAND_CH_SLIDE) && dot3(zeta, zeta) > p->xi_slide * p->xi_slide) {
+        /* Sliding limit (W07): move the pointers so that |zeta| = xi_slide,
+         * with e_i = -e_j so that xi is unchanged. */
+        double z = sqrt(dot3(zeta, zeta)), f = (1.0 - p->xi_slide / z) / (ri + rj);
+        double before = Us + ((ch & SAND_CH_ROLL) ? Ur : 0.0);
+        for (int k = 0; k < 3; k++) {
+            q->n1[k] -= f * zeta[k];
+            q->n2[k] += f * zeta[k];
+        }
+        normalize3(q->n1);
+        normalize3(q->n2);
+        tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta);
+        double lost = before - (Us + ((ch & SAND_CH_ROLL) ? Ur : 0.0));
+        sim->e.diss_slide += lost;
+        sim->counts.slide_slips++;
+        rc = sim_event_push(sim, SAND_EV_SLIDE, q->i, q->j, q->j_is_wall, lost);
+        if (rc) return rc;
+    }
+    if ((ch & SAND_CH_TWIST) && fabs(q->phi) > p->phi_twist) {
+        /* Twisting limit (W07): the angle slips back to phi_crit. */
+        double before = Ut;
+        q->phi = copysign(p->phi_twist, q->phi);
+        Ut = 0.5 * p->k_twist * q->phi * q->phi;
+        sim->e.diss_twist += before - Ut;
+        sim->counts.twist_slips++;
+        rc = sim_event_push(sim, SAND_EV_TWIST, q->i, q->j, q->j_is_wall, before - Ut);
+        if (rc) return rc;
+    }
+    memcpy(q->xi, xi, sizeof xi);
+    memcpy(q->zeta, zeta, sizeof zeta);
+    c->Ur = (ch & SAND_CH_ROLL) ? Ur : 0.0;
+    c->Us = (ch & SAND_CH_SLIDE) ? Us : 0.0;
+    c->Ut_w = (ch & SAND_CH_TWIST) ? Ut : 0.0;
+
+    double tmp[3];
+    if (ch & SAND_CH_ROLL) {
+        /* Torques -dU/dtheta of U = k_r |xi|^2 / 2 (W07): -k_r R n_i x xi. */
+        double s = -p->k_roll * p->R;
+        cross3(q->n1, xi, tmp);
+        for (int k = 0; k < 3; k++) ti[k] += s * tmp[k];
+        cross3(q->n2, xi, tmp);
+        for (int k = 0; k < 3; k++) tj[k] += s * tmp[k];
+    }
+    if (ch & SAND_CH_SLIDE) {
+        /* Gradients of U = k_s |P d|^2 / 2, d = r_i n1 - r_j n2, P = 1 - n n:
+         * F_j = k_s (d.n)/L zeta = -F_i; T_i = -k_s r_i n1 x zeta,
+         * T_j = k_s r_j n2 x zeta (W07 form, exact derivative). */
+        double dn = ri * dot3(q->n1, q->n) - rj * dot3(q->n2, q->n);
+        double s = p->k_slide * dn / L;
+        for (int k = 0; k < 3; k++) {
+            fj[k] += s * zeta[k];
+            fi[k] -= s * zeta[k];
+        }
+        cross3(q->n1, zeta, tmp);
+        for (int k = 0; k < 3; k++) ti[k] -= p->k_slide * ri * tmp[k];
+        cross3(q->n2, zeta, tmp);
+        for (int k = 0; k < 3; k++) tj[k] += p->k_slide * rj * tmp[k];
+    }
+    if (ch & SAND_CH_TWIST) {
+        /* U = k_t phi^2 / 2 with d phi/dt = (w_i - w_j).n: T_i = -k_t phi n. */
+        double s = p->k_twist * q->phi;
+        for (int k = 0; k < 3; k++) {
+            ti[k] -= s * q->n[k];
+            tj[k] += s * q->n[k];
+        }
+    }
+    return SAND_OK;
+}
+
+/* Apply a force pair to the grains / wall. */
+static inline void apply(sand_sim *sim, const sand_contact *q, const double fi[3],
+                         const double ti[3], const double fj[3], const double tj[3])
+{
+    sand_grain *gi = &sim->g[q->i];
+    for (int k = 0; k < 3; k++) { gi->f[k] += fi[k]; gi->t[k] += ti[k]; }
+    if (q->j_is_wall) {
+        sand_wall *w = &sim->w[q->j];
+        for (int k = 0; k < 3; k++) { w->f[k] += fj[k]; w->t[k] += tj[k]; }
+    } else {
+        sand_grain *gj = &sim->g[q->j];
+        for (int k = 0; k < 3; k++) { gj->f[k] += fj[k]; gj->t[k] += tj[k]; }
+    }
+}
+
+/* Geometry of a pair: unit normal from i to j, distance, overlap. */
+static inline double pair_geometry(const sand_sim *sim, size_t i, size_t j, int wall,
+                                   double n[3], double *L)
+{
+    const double *xi = sim->g[i].x, *xj = pos_j(sim, j, wall);
+    double rj = wall ? sim->w[j].r : sim->g[j].r;
+    double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+    double l = sqrt(dot3(d, d));
+    *L = l;
+    double s = l > 0 ? 1.0 / l : 0.0;
+    n[0] = d[0] * s; n[1] = d[1] * s; n[2] = d[2] * s;
+    return sim->g[i].r + rj - l;
+}
+
+/* Relative normal velocity u = (v_j - v_i).n (> 0 separating). */
+static inline double rel_normal_velocity(const sand_sim *sim, size_t i, size_t j,
+                                         int wall, const double n[3])
+{
+    const double *vi = sim->g[i].v, *vj = vel_j(sim, j, wall);
+    return (vj[0] - vi[0]) * n[0] + (vj[1] - vi[1]) * n[1] + (vj[2] - vi[2]) * n[2];
+}
+
+/* Normal force, damping and tangential springs of contact c at overlap
+ * delta (normal n, distance L); accumulates forces and energies. */
+static int contact_force(sand_sim *sim, sim_contact *c, double delta, double L)
+{
+    sand_contact *q = &c->pub;
+    const sim_pairc *pc = c->pc;
+    unsigned ch = sim->channels;
+    double ri = sim->g[q->i].r, rj = q->j_is_wall ? sim->w[q->j].r : sim->g[q->j].r;
+    double fi[3] = {0, 0, 0}, ti[3] = {0, 0, 0}, fj[3] = {0, 0, 0}, tj[3] = {0, 0, 0};
+    double F = 0.0, Fd = 0.0;
+    q->delta = delta;
+    if (ch & SAND_CH_NORMAL) {
+        double a;
+        /* Stable JKR branch a(delta) (PD08 eq. 15 inverted), F(a) eq. 13. */
+        if (sand_jkr_radius(&pc->p, delta, &a)) a = sand_jkr_radius_break(&pc->p);
+        q->a = a;
+        F = sand_jkr_force(&pc->p, a);
+        c->V = sand_jkr_potential(&pc->p, a) - pc->U_touch; /* V = U(a) - U(a_touch) */
+        sim->pot_n += c->V;
+        sim->counts.normal_evals++;
+    }
+    if (ch & SAND_CH_DAMPING) {
+        /* PD08 eq. 11: F = -c v_z along the normal: resists d delta/dt = -u. */
+        double u = rel_normal_velocity(sim, q->i, q->j, q->j_is_wall, q->n);
+        Fd = -pc->c_damp * u;
+    }
+    q->F_n = F;
+    c->Fd = Fd;
+    double Ft = F + Fd;
+    for (int k = 0; k < 3; k++) {
+        fi[k] = -Ft * q->n[k];
+        fj[k] = Ft * q->n[k];
+    }
+    if (ch & SAND_CH_TANGENTIAL) {
+        int rc = contact_tangential(sim, c, ri, rj, L, fi, ti, fj, tj);
+        if (rc) return rc;
+        sim->pot_r += c->Ur;
+        sim->pot_s += c->Us;
+        sim->pot_t += c->Ut_w;
+    }
+    apply(sim, q, fi, ti, fj, tj);
+    c->Fn_prev = F;
+    c->delta_prev = delta;
+    c->Ut = c->Ur + c->Us + c->Ut_w;
+    return SAND_OK;
+}
+
+/* Remove contact k (swap with the last), fixing back-pointers. */
+static void contact_remove(sand_sim *sim, size_t k)
+{
+    sim_contact *c = &sim->c[k];
+    if (c->pub.j_is_wall) sim->wnb_c[c->nb] = -1;
+    else sim->nb_c[c->nb] = -1;
+    size_t last = sim->nc - 1;
+    if (k != last) {
+        sim->c[k] = sim->c[last];
+        sim_contact *m = &sim->c[k];
+        if (m->pub.j_is_wall) sim->wnb_c[m->nb] = (long)k;
+        else sim->nb_c[m->nb] = (long)k;
+    }
+    sim->nc--;
+}
+
+static const sim_pairc *pair_of(const sand_sim *sim, size_t i, size_t j, int wall)
+{
+    int ti = sim->g[i].type;
+    return wall ? &sim->pgw[j * (size_t)sim->ntypes + ti]
+                : &sim->pgg[(size_t)ti * sim->ntypes + sim->g[j].type];
+}
+
+/* Create a contact between i and j (entry nb of the neighbour list). */
+static sim_contact *contact_new(sand_sim *sim, size_t i, size_t j, int wall, long nb,
+                                const double n[3], double delta)
+{
+    if (grow((void **)&sim->c, &sim->capc, sim->nc + 1, sizeof *sim->c)) return NULL;
+    size_t k = sim->nc++;
+    sim_contact *c = &sim->c[k];
+    memset(c, 0, sizeof *c);
+    c->pc = pair_of(sim, i, j, wall);
+    c->nb = nb;
+    c->pub.i = i;
+    c->pub.j = j;
+    c->pub.j_is_wall = wall;
+    c->pub.t_made = sim->t;
+    c->pub.delta = delta;
+    c->delta_prev = delta;
+    for (int d = 0; d < 3; d++) {
+        c->pub.n[d] = n[d];
+        c->pub.n1[d] = n[d];     /* pointers unstretched: xi = zeta = 0 */
+        c->pub.n2[d] = -n[d];
+    }
+    if (wall) sim->wnb_c[nb] = (long)k;
+    else sim->nb_c[nb] = (long)k;
+    return c;
+}
+
+/* A new contact during the run: touch detected at delta >= 0 after a
+ * drift from delta_prev < 0 with no force between the two. The exact
+ * dynamics gained -V(delta) from the snap onto the JKR branch; the
+ * integrator credited its own share of the new force. The difference,
+ * and the asperity loss at touch, are applied after the step. */
+static int contact_form(sand_sim *sim, size_t i, size_t j, int wall, long nb,
+                        const double n[3], double delta, double L)
+{
+    /* Overlap before the drift: positions minus the drift velocity. */
+    double dt = sim->dt;
+    const double *xi = sim->g[i].x, *xj = pos_j(sim, j, wall);
+    const double *vi = sim->g[i].v, *vj = vel_j(sim, j, wall);
+    double rj = wall ? sim->w[j].r : sim->g[j].r;
+    double d0[3];
+    for (int k = 0; k < 3; k++) d0[k] = (xj[k] - dt * vj[k]) - (xi[k] - dt * vi[k]);
+    double delta_prev = sim->g[i].r + rj - sqrt(dot3(d0, d0));
+    double u_touch = rel_normal_velocity(sim, i, j, wall, n);
+
+    sim_contact *c = contact_new(sim, i, j, wall, nb, n, delta);
+    if (!c) return SAND_ENOMEM;
+    int rc = contact_force(sim, c, delta, L);
+    if (rc) return rc;
+    sim->counts.made++;
+    rc = sim_event_push(sim, SAND_EV_MADE, i, j, wall, 0.0);
+    if (rc) return rc;
+
+    double w0, w1;
+    work_weights(sim, &w0, &w1);
+    /* The damping force acted over the second part of the step only. */
+    sim->e.diss_damping += w1 * c->Fd * (delta - delta_prev);
+    sim_fix f = {0};
+    f.i = i; f.j = j; f.j_is_wall = wall;
+    memcpy(f.n, n, sizeof f.n);
+    f.mu = c->pc->mu;
+    f.pc = c->pc;
+    f.sign = -1.0;
+    /* Exact work from touch to delta is -V(delta); the integrator's is
+     * -w1 F (delta - delta_prev). */
+    f.dE = (sim->channels & SAND_CH_NORMAL)
+        ? -c->V + w1 * c->Fn_prev * (delta - delta_prev) : 0.0;
+    if ((sim->channels & SAND_CH_ASPERITY) && u_touch < 0) {
+        /* Asperity loss at first contact (PD08 eqs. 7-10), shared model:
+         * E_kin of the relative normal motion at touch, loss capped by it. */
+        double E_kin = 0.5 * f.mu * u_touch * u_touch;
+        double E = sand_asperity_energy(&c->pc->p, sim->h_asp, sim->yield, E_kin);
+        f.E_asp = E < E_kin ? E : E_kin;
+        f.asperity = 1;
+    }
+    if (f.dE != 0.0 || f.asperity) return fix_push(sim, &f);
+    return SAND_OK;
+}
+
+/* A contact breaks at delta < -delta_c after a drift from delta_prev: the
+ * exact work from delta_prev to -delta_c is V(delta_prev) - E_hyst; the
+ * integrator's is -w0 F_prev (delta - delta_prev). The elastic energy left,
+ * E_hyst plus the tangential springs', is dissipated by breaking. */
+static int contact_break(sand_sim *sim, size_t k, double delta)
+{
+    sim_contact *c = &sim->c[k];
+    sand_contact *q = &c->pub;
+    double w0, w1;
+    work_weights(sim, &w0, &w1);
+    double lost = c->pc->E_hyst * ((sim->channels & SAND_CH_NORMAL) ? 1.0 : 0.0) + c->Ut;
+    sim->e.diss_break += lost;
+    sim->counts.broken++;
+    int rc = sim_event_push(sim, SAND_EV_BROKEN, q->i, q->j, q->j_is_wall, lost);
+    if (rc) return rc;
+    if (sim->channels & SAND_CH_NORMAL) {
+        sim_fix f = {0};
+        f.i = q->i; f.j = q->j; f.j_is_wall = q->j_is_wall;
+        memcpy(f.n, q->n, sizeof f.n);
+        f.mu = c->pc->mu;
+        f.pc = c->pc;
+        f.sign = 1.0;
+        f.dE = (c->V - c->pc->E_hyst) + w0 * c->Fn_prev * (delta - c->delta_prev);
+        rc = fix_push(sim, &f);
+        if (rc) return rc;
+    }
+    contact_remove(sim, k);
+    return SAND_OK;
+}
+
+/* The damping work over the last drift, by the integrator's rule. */
+static inline void damping_account(sand_sim *sim, sim_contact *c, double Fd_prev,
+                                   double Fd, double delta_prev, double delta)
+{
+    double w0, w1;
+    work_weights(sim, &w0, &w1);
+    sim->e.diss_damping += (w0 * Fd_prev + w1 * Fd) * (delta - delta_prev);
+    (void)c;
+}
+
+int sim_contacts_update(sand_sim *sim)
+{
+    int rc;
+    sim->pot_n = sim->pot_r = sim->pot_s = sim->pot_t = 0.0;
+    int damp = (sim->channels & SAND_CH_DAMPING) != 0;
+    /* Existing contacts: break, or force. */
+    for (size_t k = 0; k < sim->nc;) {
+        sim_contact *c = &sim->c[k];
+        sand_contact *q = &c->pub;
+        double L, n[3];
+        double delta = pair_geometry(sim, q->i, q->j, q->j_is_wall, n, &L);
+        if (delta < -c->pc->p.delta_c) {
+            if (damp) {
+                /* The damping force acted over the first part of the step. */
+                double w0, w1;
+                work_weights(sim, &w0, &w1);
+                sim->e.diss_damping += w0 * c->Fd * (delta - c->delta_prev);
+            }
+            rc = contact_break(sim, k, delta);
+            if (rc) return rc;
+            continue;
+        }
+        memcpy(q->n, n, sizeof n);
+        double delta_prev = c->delta_prev, Fd_prev = c->Fd;
+        rc = contact_force(sim, c, delta, L);
+        if (rc) return rc;
+        if (damp) damping_account(sim, c, Fd_prev, c->Fd, delta_prev, delta);
+        k++;
+    }
+    /* New grain-grain contacts from the neighbour list. */
+    for (size_t i = 0; i < sim->n; i++) {
+        for (size_t e = sim->nb_start[i]; e < sim->nb_start[i + 1]; e++) {
+            if (sim->nb_c[e] >= 0) continue;
+            size_t j = sim->nb_j[e];
+            double L, n[3];
+            double delta = pair_geometry(sim, i, j, 0, n, &L);
+            if (delta < 0) continue;
+            rc = contact_form(sim, i, j, 0, (long)e, n, delta, L);
+            if (rc) return rc;
+        }
+    }
+    /* New grain-wall contacts. */
+    for (size_t w = 0; w < sim->nw; w++) {
+        for (size_t e = sim->wnb_start[w]; e < sim->wnb_start[w + 1]; e++) {
+            if (sim->wnb_c[e] >= 0) continue;
+            size_t i = sim->wnb_i[e];
+            double L, n[3];
+            double delta = pair_geometry(sim, i, w, 1, n, &L);
+            if (delta < 0) continue;
+            rc = contact_form(sim, i, w, 1, (long)e, n, delta, L);
+            if (rc) return rc;
+        }
+    }
+    return SAND_OK;
+}
+
+int sim_contacts_initial(sand_sim *sim)
+{
+    /* Contacts present at t = 0 form silently: no loss, no event. */
+    sim->nc = 0;
+    for (size_t i = 0; i < sim->n; i++) {
+        for (size_t e = sim->nb_start[i]; e < sim->nb_start[i + 1]; e++) {
+            double L, n[3];
+            double delta = pair_geometry(sim, i, sim->nb_j[e], 0, n, &L);
+            if (delta < 0) continue;
+            if (!contact_new(sim, i, sim->nb_j[e], 0, (long)e, n, delta)) return SAND_ENOMEM;
+        }
+    }
+    for (size_t w = 0; w < sim->nw; w++) {
+        for (size_t e = sim->wnb_start[w]; e < sim->wnb_start[w + 1]; e++) {
+            double L, n[3];
+            double delta = pair_geometry(sim, sim->wnb_i[e], w, 1, n, &L);
+            if (delta < 0) continue;
+            if (!contact_new(sim, sim->wnb_i[e], w, 1, (long)e, n, delta)) return SAND_ENOMEM;
+        }
+    }
+    return SAND_OK;
+}
+
+/* Change the relative normal velocity of a pair so that the kinetic
+ * energy of its relative normal motion changes by dE (momentum conserved;
+ * a wall, being kinematic, takes no impulse and does work instead). */
+static void pair_kick(sand_sim *sim, const sim_fix *f, double u_new)
+{
+    double u = rel_normal_velocity(sim, f->i, f->j, f->j_is_wall, f->n);
+    double du = u_new - u;
+    sand_grain *gi = &sim->g[f->i];
+    if (f->j_is_wall) {
+        /* dv_i = -du n; the wall's reaction does work -m du (n . v_wall). */
+        const double *vw = sim->w[f->j].v;
+        for (int k = 0; k < 3; k++) gi->v[k] -= du * f->n[k];
+        sim->e.work_walls += -gi->m * du * dot3(f->n, vw);
+    } else {
+        sand_grain *gj = &sim->g[f->j];
+        double J = f->mu * du;      /* impulse on j along n */
+        for (int k = 0; k < 3; k++) {
+            gi->v[k] -= J / gi->m * f->n[k];
+            gj->v[k] += J / gj->m * f->n[k];
+        }
+    }
+}
+
+int sim_fixes_apply(sand_sim *sim)
+{
+    for (size_t k = 0; k < sim->nfix; k++) {
+        const sim_fix *f = &sim->fix[k];
+        double u = rel_normal_velocity(sim, f->i, f->j, f->j_is_wall, f->n);
+        double dE = f->dE;
+        if (f->asperity) {
+            dE -= f->E_asp;
+            sim->e.diss_asperity += f->E_asp;
+            sim->counts.asperity_hits++;
+            int rc = sim_event_push(sim, SAND_EV_ASPERITY, f->i, f->j, f->j_is_wall, f->E_asp);
+            if (rc) return rc;
+        }
+        double u2 = u * u + 2.0 * dE / f->mu;
+        if (u2 < 0) {
+            /* The pair cannot give up that much: it stops. The remainder
+             * stays visible as an error in the energy balance. */
+            u2 = 0;
+            sim->counts.energy_clamps++;
+        }
+        double dir = u != 0 ? copysign(1.0, u) : f->sign;
+        pair_kick(sim, f, dir * sqrt(u2));
+    }
+    sim->nfix = 0;
+    return SAND_OK;
+}

@@ -1,0 +1,138 @@
+/* sim_internal.h — the simulation's private state, shared by sim.c,
+ * contact.c, integrate.c and cells.c. Not installed. */
+#ifndef SAND_SIM_INTERNAL_H
+#define SAND_SIM_INTERNAL_H
+
+#include "sand.h"
+
+#define SAND_MAX_TYPES 64  /* distinct grain radii in one simulation */
+
+/* Constants of one pair type (two grain radii, or a grain radius and a
+ * wall), as the inner loop wants them. */
+typedef struct sim_pairc {
+    sand_pair p;       /* the foundation's constants (mu replaced for walls) */
+    double mu;         /* reduced mass actually used (grain mass for a wall) */
+    double U_touch;    /* JKR potential at touch, U(a_touch) */
+    double c_damp;     /* damping constant [g/s] (0: damping off) */
+    double E_hyst;     /* contact energy at break, V(a_break) */
+} sim_pairc;
+
+/* One contact: the public view plus what the loop needs. */
+typedef struct sim_contact {
+    sand_contact pub;
+    const sim_pairc *pc;
+    long nb;          /* index of its neighbour-list entry */
+    double V;         /* normal contact energy V(a) = U(a) - U(a_touch) */
+    double Fn_prev;   /* JKR normal force at the last evaluation [dyn] */
+    double Fd;        /* damping force at the last evaluation [dyn] */
+    double delta_prev;/* overlap at the previous step */
+    double Ut;        /* tangential spring energy (roll + slide + twist) */
+    double Ur, Us, Ut_w; /* per channel */
+} sim_contact;
+
+/* A velocity change to apply after the step (event energy corrections). */
+typedef struct sim_fix {
+    size_t i, j;
+    int j_is_wall;
+    double n[3];
+    double mu;
+    double dE;        /* kinetic energy of relative normal motion to add */
+    double sign;      /* +1 separating, -1 approaching (direction of u) */
+    double E_asp;     /* asperity: fraction to remove first (energy), 0 if none */
+    int asperity;
+    double h_asp;
+    const sim_pairc *pc;
+} sim_fix;
+
+typedef struct sim_observer {
+    unsigned mask;
+    sand_observer_fn fn;
+    void *ctx;
+    double interval;  /* samplers: > 0 */
+    double next;      /* next sample time */
+} sim_observer;
+
+struct sand_sim {
+    sand_material mat;
+    /* grains */
+    sand_grain *g;
+    size_t n, cap;
+    double (*load)[6];   /* external force + torque per grain, or NULL */
+    /* walls */
+    sand_wall *w;
+    size_t nw, capw;
+    /* radii types */
+    double type_r[SAND_MAX_TYPES];
+    int ntypes;
+    sim_pairc *pgg;      /* [ntypes * ntypes] */
+    sim_pairc *pgw;      /* [nw * ntypes] */
+    /* settings */
+    unsigned channels;
+    double h_asp, yield;
+    double damp_c;       /* < 0: per pair rule */
+    double damp_removed, damp_periods;
+    sand_integrator integ;
+    double steps_per_period;
+    double dt_set;
+    double energy_tol;
+    uint64_t check_every;
+    /* state */
+    int prepared, stopped;
+    double t, dt, min_period;
+    uint64_t step;
+    sand_counts counts;
+    /* contacts */
+    sim_contact *c;
+    size_t nc, capc;
+    /* neighbour list: CSR over grains, j > i; contact index or -1 */
+    size_t *nb_start;    /* [n + 1] */
+    size_t *nb_j;
+    long *nb_c;
+    size_t nb_n, nb_cap;
+    /* wall neighbour list: per wall, sorted grain indices */
+    size_t *wnb_start;   /* [nw + 1] */
+    size_t *wnb_i;
+    long *wnb_c;
+    size_t wnb_n, wnb_cap;
+    double (*x_built)[3];   /* positions at the last build */
+    double (*xw_built)[3];
+    double skin;
+    /* cells scratch */
+    size_t *cell_head, *cell_next, *cell_of;
+    size_t ncell_cap, cell_next_cap, cell_of_cap;
+    /* energy bookkeeping */
+    sand_energy e;       /* dissipated, works accumulated; rest computed */
+    double E0;           /* total at the start */
+    int have_E0;
+    double pot_n, pot_r, pot_s, pot_t; /* sums at the current step */
+    /* fixes and events of the current step */
+    sim_fix *fix;
+    size_t nfix, capfix;
+    sand_event *ev;
+    size_t nev, capev;
+    unsigned ev_mask;    /* union of observer masks */
+    sim_observer *obs;
+    size_t nobs;
+    char errbuf[256];
+};
+
+/* contact.c */
+int sim_contacts_update(sand_sim *sim);            /* forces of all contacts */
+int sim_contacts_initial(sand_sim *sim);           /* contacts at t = 0 */
+int sim_fixes_apply(sand_sim *sim);                /* event energy corrections */
+int sim_event_push(sand_sim *sim, sand_event_kind kind, size_t i, size_t j,
+                   int j_is_wall, double energy);
+void sim_rotate(double n[3], const double w[3], double dt);
+
+/* cells.c */
+int sim_neighbors_build(sand_sim *sim);
+int sim_neighbors_maybe_build(sand_sim *sim);
+
+/* integrate.c */
+int sim_integrate_step(sand_sim *sim);
+
+/* sim.c */
+int sim_forces(sand_sim *sim);   /* clear + contacts + loads */
+void sim_kinetic(const sand_sim *sim, double *kt, double *kr);
+
+#endif
