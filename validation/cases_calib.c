@@ -8,6 +8,7 @@
 #include "val.h"
 #include "val_closed.h"
 #include "calib.h"
+#include "val_models.h"
 
 #ifndef SAND_CALIB_DATA
 #define SAND_CALIB_DATA "validation/data/poppe2000.csv"
@@ -41,6 +42,15 @@ const calib_fit *val_calibration(const calib_point **pts, size_t *n, double *Y)
     if (n) *n = cal.n;
     if (Y) *Y = cal.Y;
     return &cal.fit;
+}
+
+double val_calibrated_h(double *yield);
+
+/* The fitted h_asp (0 if the fit failed) and the yield it assumes. */
+double val_calibrated_h(double *yield)
+{
+    const calib_fit *f = val_calibration(NULL, NULL, yield);
+    return f ? f->h : 0;
 }
 
 static int case_h(val_ctx *c, val_row *r)
@@ -118,12 +128,8 @@ static int case_area(val_ctx *c, val_row *r)
     return 0;
 }
 
-/* v_crit at the calibrated h_asp: the model's energy balance and the
- * measurement. The reference and simulator columns come from
- * cases_ref.c / cases_sim.c (val_vcrit_ref, val_vcrit_sim). */
-double val_vcrit_ref(const sand_pair *p, double h_asp, double yield, double damp_c);
-double val_vcrit_sim(const sand_pair *p, double h_asp, double yield, int damping, double spp);
-
+/* v_crit at the calibrated h_asp: the model's energy balance, the
+ * reference, the simulator (with its default damping) and the measurement. */
 static int calib_vcrit_case(val_ctx *c, val_row *r, size_t k, const char *id)
 {
     const calib_point *pts;
@@ -152,7 +158,12 @@ static int calib_vcrit_case(val_ctx *c, val_row *r, size_t k, const char *id)
     sand_pair p;
     sand_pair_init(&p, &m, pt->r, pt->flat ? SAND_FLAT : pt->r);
     r->reference = val_vcrit_ref(&p, f->h, Y, 0) / 100;
-    r->simulated = c->quick ? NAN : val_vcrit_sim(&p, f->h, Y, 1, 0) / 100;
+    val_simopt o;
+    val_simopt_init(&o);
+    o.h_asp = f->h;
+    o.yield = Y;
+    o.damping = 1;
+    r->simulated = val_sim_vcrit(&p, &o, v, c->quick ? 1e-3 : 1e-4, NULL) / 100;
     r->tol = 0.01;
     snprintf(r->tol_source, sizeof r->tol_source,
              "reference vs balance: CVODE bisection to 1e-6 (checked at 1e-5); simulator (with damping, default dt): "

@@ -11,11 +11,13 @@ dist_pkgdata_DATA = validation/data/poppe2000.csv
 
 bin_PROGRAMS += validation/sand-validate validation/sand-calibrate
 validation_sand_validate_SOURCES = validation/sand-validate.c \
+	validation/val_models.h validation/val_chain.h \
 	validation/cases_analytic.c validation/cases_calib.c \
-	validation/cases_ref.c validation/cases_sim.c
+	validation/cases_ref.c validation/cases_pair.c validation/cases_sim.c \
+	validation/sim_pair.c
 validation_sand_validate_CPPFLAGS = $(AM_CPPFLAGS) $(VAL_DATA_DEFS)
-validation_sand_validate_LDADD = validation/libval.a src/libsand.a \
-	$(GSL_LIBS) -lm
+validation_sand_validate_LDADD = validation/libval.a reference/libsandref.a \
+	src/libsand.a $(SUNDIALS_LIBS) $(GSL_LIBS) $(LIBCONFIG_LIBS) -lm
 validation_sand_calibrate_SOURCES = validation/sand-calibrate.c
 validation_sand_calibrate_CPPFLAGS = $(AM_CPPFLAGS) $(VAL_DATA_DEFS)
 validation_sand_calibrate_LDADD = validation/libval.a src/libsand.a \

@@ -92,6 +92,7 @@ double val_cpu_now(void);
 extern const val_case val_cases_analytic[];
 extern const val_case val_cases_ref[];
 extern const val_case val_cases_sim[];
+extern const val_case val_cases_pair[];
 extern const val_case val_cases_calib[];
 
 #endif
