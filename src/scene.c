@@ -456,7 +456,7 @@ static int parse_channels(const scene_ctx *c, const config_setting_t *root, sand
             (rc = get_bool(c, a, "on", &C->asperity)) ||
             (rc = get_double(c, a, "h", C->asperity, 0, 1, 1e-3, 1,
                              "a deformed volume per unit area in [0, 1e-3] cm", &C->h_asp)) ||
-            (rc = get_double(c, a, "yield", 0, 0, 0, INFINITY, 0, "a yield strength > 0 dyn/cm^2",
+            (rc = get_double(c, a, "yield", 0, 0, 1, INFINITY, 0, "a yield strength >= 0 dyn/cm^2",
                              &C->yield)))
             return rc;
         if (C->asperity && !(C->yield > 0))
@@ -526,7 +526,7 @@ static int parse_output(const scene_ctx *c, const config_setting_t *root, sand_s
     int rc;
     sc->output.csv_interval = sc->time.duration / 1000; /* default: 1000 rows */
     /* Default response threshold: 1 % of the fastest wall. */
-    for (int k = 0; k < sc->n_walls; k++)
+    for (int k = 0; k < sc->n_walls && (sc->observers & SAND_OBS_RESPONSE); k++)
         sc->output.response_speed = fmax(sc->output.response_speed, 1e-2 * fabs(sc->walls[k].speed));
     if ((rc = get_group(c, root, "output", 0, &g))) return rc;
     if (!g) goto check;
@@ -773,6 +773,27 @@ static void fmt_double(char *buf, size_t len, double x)
         snprintf(buf, len, "%.*g", prec, x);
         if (strtod(buf, NULL) == x) break;
     }
+    char *e = strchr(buf, 'e');
+    if (e && fabs(x) >= 1e-2 && fabs(x) < 1e7) {
+        /* 10.0 rather than 1e+01 */
+        char f[64];
+        for (int d = 0; d <= 17; d++) {
+            snprintf(f, sizeof f, "%.*f", d, x);
+            if (strtod(f, NULL) == x) {
+                snprintf(buf, len, "%s", f);
+                break;
+            }
+        }
+        e = strchr(buf, 'e');
+    }
+    if (e) {
+        /* 2e-7 rather than 2e-07 */
+        char *p = e + 1, *q = e + 1;
+        if (*p == '+') p++;
+        else if (*p == '-') *q++ = *p++;
+        while (*p == '0' && p[1]) p++;
+        memmove(q, p, strlen(p) + 1);
+    }
     if (!strpbrk(buf, ".eE")) strncat(buf, ".0", len - strlen(buf) - 1);
 }
 
@@ -789,7 +810,7 @@ static void put_string(FILE *fp, const char *s)
 
 static void put_num(FILE *fp, const char *indent, const char *key, double v, const char *comment)
 {
-    char b[40];
+    char b[64];
     fmt_double(b, sizeof b, v);
     int w = fprintf(fp, "%s%s = %s;", indent, key, b);
     if (comment) fprintf(fp, "%*s# %s", w < 32 ? 32 - w : 1, "", comment);

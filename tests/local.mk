@@ -20,3 +20,12 @@ tests_test_build_LDADD = $(TAP_LDADD)
 TESTS += tests/test-build
 
 # Scene and output tests go below this line.
+SCENE_TESTFILES = tests/data/bad-syntax.cfg tests/data/bad-unknown-key.cfg \
+	tests/data/bad-type.cfg tests/data/bad-range.cfg tests/data/bad-missing-file.cfg \
+	tests/data/bad-xyz-columns.cfg tests/data/bad-columns.xyz \
+	tests/data/good-file.cfg tests/data/two-grains.xyz
+EXTRA_DIST += $(SCENE_TESTFILES)
+check_PROGRAMS += tests/test-scene tests/test-output
+tests_test_scene_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
+tests_test_output_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
+TESTS += tests/test-scene tests/test-output

@@ -1,0 +1,145 @@
+/* main.c — the sand command: list, show and run scenes. */
+#include "config.h"
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include "sand.h"
+
+static void usage(FILE *fp)
+{
+    fprintf(fp,
+            "Usage: sand list\n"
+            "       sand show SCENE|FILE [--set KEY=VALUE ...]\n"
+            "       sand run SCENE|FILE [--set KEY=VALUE ...] [--out DIR] [--quiet]\n"
+            "       sand --help | --version\n"
+            "\n"
+            "Simulates micron-sized dust grains held by JKR adhesion, with rolling,\n"
+            "sliding and twisting resistance, asperity dissipation and weak damping\n"
+            "(Paszun & Dominik 2008). Units are cgs: cm, g, s, dyn, erg.\n"
+            "\n"
+            "Commands:\n"
+            "  list              the built-in scenes, one line each\n"
+            "  show SCENE        print the resolved scene (every field, with units) in\n"
+            "                    scene-file syntax: save it, edit it, run it\n"
+            "  run SCENE         run a built-in scene or a scene file\n"
+            "\n"
+            "Options:\n"
+            "  --set KEY=VALUE   override a field, KEY dotted as in the file\n"
+            "                    (time.duration=1e-8, geometry.n=20, walls[1].speed=2.0,\n"
+            "                    channels.damping.on=false; a bare word is a string);\n"
+            "                    checked exactly like the file\n"
+            "  --out DIR         where run writes (default ./sand-out/SCENE): scene.cfg,\n"
+            "                    series.csv, events.csv, frames.xyz, response.csv\n"
+            "  --quiet           no progress line (shown only when stderr is a terminal)\n"
+            "  --help            this text\n"
+            "  --version         the version\n"
+            "\n"
+            "Exit status: 0 done, 1 the run failed (e.g. went unstable), 2 bad input.\n");
+}
+
+static int cmd_list(void)
+{
+    for (const sand_scene_builtin *b = sand_scene_builtins; b->name; b++)
+        printf("%-16s %s\n", b->name, b->description);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return 2;
+    }
+    const char *cmd = argv[1];
+    if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0) {
+        usage(stdout);
+        return 0;
+    }
+    if (strcmp(cmd, "--version") == 0) {
+        printf("sand %s\n", sand_version());
+        return 0;
+    }
+    if (strcmp(cmd, "list") == 0) {
+        if (argc > 2) {
+            fprintf(stderr, "sand list: unexpected argument '%s'\n", argv[2]);
+            return 2;
+        }
+        return cmd_list();
+    }
+    int run = strcmp(cmd, "run") == 0;
+    if (!run && strcmp(cmd, "show") != 0) {
+        fprintf(stderr, "sand: unknown command '%s' (list, show, run; see sand --help)\n", cmd);
+        return 2;
+    }
+    const char *scene = NULL, *out = NULL;
+    const char **sets = calloc((size_t)argc, sizeof *sets);
+    int n_sets = 0, quiet = 0;
+    if (!sets) return 1;
+    for (int k = 2; k < argc; k++) {
+        const char *a = argv[k];
+        if (strcmp(a, "--set") == 0 || strcmp(a, "--out") == 0) {
+            if (k + 1 >= argc) {
+                fprintf(stderr, "sand %s: option %s needs a value\n", cmd, a);
+                free(sets);
+                return 2;
+            }
+            if (a[2] == 's') sets[n_sets++] = argv[++k];
+            else out = argv[++k];
+            if (!run && a[2] == 'o') {
+                fprintf(stderr, "sand show: option --out belongs to run\n");
+                free(sets);
+                return 2;
+            }
+        } else if (strncmp(a, "--set=", 6) == 0) {
+            sets[n_sets++] = a + 6;
+        } else if (strncmp(a, "--out=", 6) == 0 && run) {
+            out = a + 6;
+        } else if (strcmp(a, "--quiet") == 0 && run) {
+            quiet = 1;
+        } else if (strcmp(a, "--help") == 0) {
+            usage(stdout);
+            free(sets);
+            return 0;
+        } else if (a[0] == '-' && a[1] != '\0') {
+            fprintf(stderr, "sand %s: unknown option '%s' (see sand --help)\n", cmd, a);
+            free(sets);
+            return 2;
+        } else if (!scene) {
+            scene = a;
+        } else {
+            fprintf(stderr, "sand %s: unexpected argument '%s' (one scene at a time)\n", cmd, a);
+            free(sets);
+            return 2;
+        }
+    }
+    if (!scene) {
+        fprintf(stderr, "sand %s: which scene? (a scene file, or one of 'sand list')\n", cmd);
+        free(sets);
+        return 2;
+    }
+    sand_scene s;
+    int rc = sand_scene_open(&s, scene, sets, n_sets);
+    free(sets);
+    if (rc) {
+        fprintf(stderr, "%s\n", sand_errmsg());
+        return 2;
+    }
+    if (!run) {
+        if (sand_scene_print(&s, stdout) || fflush(stdout)) {
+            fprintf(stderr, "sand show: cannot write the scene\n");
+            return 1;
+        }
+        return 0;
+    }
+    char dir[SAND_SCENE_PATH_MAX];
+    if (out) snprintf(dir, sizeof dir, "%s", out);
+    else snprintf(dir, sizeof dir, "sand-out/%s", s.name);
+    rc = sand_scene_run(&s, dir, !quiet && isatty(STDERR_FILENO));
+    if (rc) {
+        fprintf(stderr, "sand run %s: %s\n", s.name, sand_errmsg());
+        /* A scene that cannot be built is bad input; a run that fails is not. */
+        return rc == SAND_EUNSTABLE || rc == SAND_EIO || rc == SAND_ENOMEM ? 1 : 2;
+    }
+    return 0;
+}

@@ -1,0 +1,241 @@
+/* test-output.c — the writers: files appear only when complete, CSV and
+ * event logs with their header, extended XYZ parsed back field by field
+ * by an independent reader written here, and the XYZ reader's errors. */
+#include "config.h"
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include "sand.h"
+#include "tap.h"
+
+static int exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+static void test_atomic(const char *dir)
+{
+    sand_file f;
+    char final[600], tmp[sizeof f.tmp];
+    int rc = sand_file_open(&f, dir, "a.csv");
+    snprintf(final, sizeof final, "%s/a.csv", dir);
+    snprintf(tmp, sizeof tmp, "%s", f.tmp);
+    fprintf(f.fp, "x\n");
+    tap_ok(rc == SAND_OK && exists(tmp) && !exists(final),
+           "while written, only the temporary exists (%s)", tmp);
+    rc = sand_file_commit(&f);
+    tap_ok(rc == SAND_OK && exists(final) && !exists(tmp), "commit renames the temporary into place");
+    rc = sand_file_open(&f, dir, "b.csv");
+    snprintf(tmp, sizeof tmp, "%s", f.tmp);
+    fprintf(f.fp, "half a file");
+    sand_file_abort(&f);
+    snprintf(final, sizeof final, "%s/b.csv", dir);
+    tap_ok(rc == SAND_OK && !exists(final) && !exists(tmp), "abort leaves neither file");
+    rc = sand_file_open(&f, "/nonexistent-dir-for-sand", "c.csv");
+    tap_ok(rc == SAND_EIO && strstr(sand_errmsg(), "cannot write"), "an unwritable directory: %s",
+           sand_errmsg());
+    char sub[600];
+    snprintf(sub, sizeof sub, "%s/p/q/r", dir);
+    rc = sand_dir_make(sub);
+    tap_ok(rc == SAND_OK && exists(sub), "sand_dir_make creates parents");
+}
+
+/* Read a whole file into a string. */
+static char *slurp(const char *path)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp) return NULL;
+    fseek(fp, 0, SEEK_END);
+    long n = ftell(fp);
+    rewind(fp);
+    char *s = malloc((size_t)n + 1);
+    size_t got = fread(s, 1, (size_t)n, fp);
+    s[got] = '\0';
+    fclose(fp);
+    return s;
+}
+
+static void test_csv(const char *dir)
+{
+    sand_output_info info = {"unit-test", 1234567890123ull, "builtin:unit-test"};
+    const char *cols[] = {"time_s", "E_kin_trans_erg", "contacts"};
+    /* Values with all 17 digits, a tiny, a huge and a negative one. */
+    double rows[2][3] = {{0.0, 1.0 / 3.0, 2}, {1.2345678901234567e-9, -6.02214076e-23, 1e300}};
+    sand_file f;
+    sand_file_open(&f, dir, "series.csv");
+    sand_csv_header(f.fp, &info, "time series", 3, cols);
+    sand_csv_row(f.fp, 3, rows[0]);
+    sand_csv_row(f.fp, 3, rows[1]);
+    sand_file_commit(&f);
+    char path[600];
+    snprintf(path, sizeof path, "%s/series.csv", dir);
+    char *s = slurp(path);
+    tap_ok(s && strstr(s, "# scene: unit-test\n") && strstr(s, "# seed: 1234567890123\n") &&
+               strstr(s, "# units: cgs") && strstr(s, "# sand " PACKAGE_VERSION),
+           "CSV header names scene, seed, units and version");
+    /* Parse back: skip '#' lines, one header row, then numbers. */
+    FILE *fp = fopen(path, "r");
+    char line[512];
+    int nrow = -1, exact = 1, header_ok = 0;
+    while (fp && fgets(line, sizeof line, fp)) {
+        if (line[0] == '#') continue;
+        if (nrow < 0) {
+            header_ok = strcmp(line, "time_s,E_kin_trans_erg,contacts\n") == 0;
+            nrow = 0;
+            continue;
+        }
+        char *p = line;
+        for (int c = 0; c < 3; c++) {
+            double v = strtod(p, &p);
+            if (nrow < 2 && v != rows[nrow][c]) exact = 0;
+            if (*p == ',') p++;
+        }
+        nrow++;
+    }
+    if (fp) fclose(fp);
+    tap_ok(header_ok && nrow == 2 && exact, "CSV rows read back exactly (%d rows)", nrow);
+    free(s);
+
+    sand_file_open(&f, dir, "events.csv");
+    sand_events_header(f.fp, &info);
+    sand_events_row(f.fp, 1.5e-9, "made", 3, -1, 0.0);
+    sand_events_row(f.fp, 2.5e-9, "asperity", 3, 7, 4.25e-12);
+    sand_file_commit(&f);
+    snprintf(path, sizeof path, "%s/events.csv", dir);
+    s = slurp(path);
+    const char *body = s ? strstr(s, "\ntime_s,kind,i,j,energy_erg\n") : NULL;
+    int ev_ok = body && strstr(s, "# seed: 1234567890123\n");
+    if (ev_ok) {
+        /* Two rows: time, kind, i, j, energy, read back exactly. */
+        double t1, t2, e1, e2;
+        long i1, j1, i2, j2;
+        char k1[16], k2[16];
+        int got = sscanf(body + 28, "%lf,%15[^,],%ld,%ld,%lf\n%lf,%15[^,],%ld,%ld,%lf", &t1, k1, &i1, &j1,
+                         &e1, &t2, k2, &i2, &j2, &e2);
+        ev_ok = got == 10 && t1 == 1.5e-9 && strcmp(k1, "made") == 0 && i1 == 3 && j1 == -1 && e1 == 0 &&
+                t2 == 2.5e-9 && strcmp(k2, "asperity") == 0 && i2 == 3 && j2 == 7 && e2 == 4.25e-12;
+    }
+    tap_ok(ev_ok, "event log: header row and one row per event, values exact");
+    free(s);
+}
+
+/* An independent reader of the frame: the count, the exact Properties
+ * string, Time=, and 11 numeric columns per grain. */
+static void test_xyz(const char *dir)
+{
+    sand_output_info info = {"xyz \"test\"", 42, NULL};
+    sand_xyz_grain g[3];
+    for (int k = 0; k < 3; k++) {
+        g[k].id = 10 + k;
+        g[k].radius = 0.6e-4 * (1 + k);
+        for (int d = 0; d < 3; d++) {
+            g[k].pos[d] = (k + 1) * 1e-4 / 3.0 + d;
+            g[k].vel[d] = -(k + d) * 0.1 / 7.0;
+            g[k].omega[d] = 1e6 * (k - d) / 3.0;
+        }
+    }
+    sand_file f;
+    sand_file_open(&f, dir, "frames.xyz");
+    sand_xyz_write(f.fp, &info, 0.0, 3, g);
+    sand_xyz_write(f.fp, &info, 2.5e-9, 3, g);
+    sand_file_commit(&f);
+    char path[600];
+    snprintf(path, sizeof path, "%s/frames.xyz", dir);
+    FILE *fp = fopen(path, "r");
+    char line[1024];
+    int frames = 0, good = 1;
+    double times[2] = {-1, -1};
+    while (fp && fgets(line, sizeof line, fp)) {
+        int n = atoi(line);
+        if (n != 3) { good = 0; break; }
+        if (!fgets(line, sizeof line, fp)) { good = 0; break; }
+        const char *props = "Properties=id:I:1:radius:R:1:pos:R:3:velo:R:3:omega:R:3 ";
+        if (strncmp(line, props, strlen(props)) != 0) good = 0;
+        const char *t = strstr(line, " Time=");
+        if (!t || frames >= 2) { good = 0; break; }
+        times[frames] = strtod(t + 6, NULL);
+        if (!strstr(line, "seed=42") || !strstr(line, "scene=\"xyz \\\"test\\\"\"")) good = 0;
+        for (int k = 0; k < 3; k++) {
+            if (!fgets(line, sizeof line, fp)) { good = 0; break; }
+            char *p = line;
+            long id = strtol(p, &p, 10);
+            double v[10];
+            for (int c = 0; c < 10; c++) v[c] = strtod(p, &p);
+            while (*p == ' ' || *p == '\n') p++;
+            if (*p || id != g[k].id || v[0] != g[k].radius) good = 0;
+            for (int d = 0; d < 3; d++)
+                if (v[1 + d] != g[k].pos[d] || v[4 + d] != g[k].vel[d] || v[7 + d] != g[k].omega[d]) good = 0;
+        }
+        frames++;
+    }
+    if (fp) fclose(fp);
+    tap_ok(good && frames == 2 && times[0] == 0.0 && times[1] == 2.5e-9,
+           "extended XYZ: 2 frames, Properties as OVITO/ASE expect, Time=, every value exact");
+
+    /* The library's reader gives the first frame back. */
+    size_t n;
+    sand_xyz_grain *q;
+    int rc = sand_xyz_read(path, 0, &n, &q);
+    int same = rc == SAND_OK && n == 3;
+    for (size_t k = 0; same && k < n; k++) same = memcmp(&q[k], &g[k], sizeof g[k]) == 0;
+    tap_ok(same, "sand_xyz_read returns the written grains exactly");
+    if (rc == SAND_OK) free(q);
+
+    /* A plain XYZ (species x y z) with a default radius. */
+    snprintf(path, sizeof path, "%s/plain.xyz", dir);
+    fp = fopen(path, "w");
+    fprintf(fp, "2\nplain\nSi 0 0 0\nSi 1.2e-4 0 0\n");
+    fclose(fp);
+    rc = sand_xyz_read(path, 0.6e-4, &n, &q);
+    tap_ok(rc == SAND_OK && n == 2 && q[1].pos[0] == 1.2e-4 && q[1].radius == 0.6e-4 && q[1].id == 1,
+           "plain XYZ read with the default radius");
+    if (rc == SAND_OK) free(q);
+
+    static const struct {
+        const char *text, *want;
+    } bad[] = {
+        {"x\n", ":1: expected the number of grains"},
+        {"2\nProperties=id:I:1:pos:R:3\n0 0 0 0\n", ":4: expected 2 grain lines"},
+        {"1\nProperties=id:I:1:pos:R:3\n0 0 zero 0\n", ":3: column 'pos': expected a number, found 'zero'"},
+        {"1\nProperties=id:I:1:pos:R:3\n0 0 0\n", ":3: expected 4 columns, found 3"},
+        {"1\nProperties=id:I:1:radius:R:1\n0 1e-4\n", ":2: Properties: expected a column group pos:R:3"},
+        {"1\nProperties=pos:R:3:radius:R:1\n0 0 0 -1\n", ":3: column 'radius': expected a radius > 0"},
+    };
+    int nbad = 0;
+    for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
+        fp = fopen(path, "w");
+        fputs(bad[k].text, fp);
+        fclose(fp);
+        rc = sand_xyz_read(path, 0.6e-4, &n, &q);
+        char want[700];
+        snprintf(want, sizeof want, "%s%s", path, bad[k].want);
+        if (rc != SAND_OK && strncmp(sand_errmsg(), want, strlen(want)) == 0) nbad++;
+        else tap_diag("bad XYZ %zu: got '%s'", k, rc ? sand_errmsg() : "no error");
+        if (rc == SAND_OK) free(q);
+    }
+    tap_ok(nbad == 6, "bad XYZ files: each error names file:line and the column (%d of 6)", nbad);
+    rc = sand_xyz_read("/nonexistent/grains.xyz", 1e-4, &n, &q);
+    tap_ok(rc == SAND_EIO && strstr(sand_errmsg(), "/nonexistent/grains.xyz: cannot open"),
+           "a missing XYZ file: %s", sand_errmsg());
+}
+
+int main(void)
+{
+    char dir[] = "/tmp/sand-test-output-XXXXXX";
+    if (!mkdtemp(dir)) {
+        printf("Bail out! cannot create a temporary directory\n");
+        return 1;
+    }
+    tap_plan(5 + 3 + 5);
+    test_atomic(dir);
+    test_csv(dir);
+    test_xyz(dir);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0) tap_diag("could not remove %s", dir);
+    return tap_done();
+}

@@ -1,0 +1,241 @@
+/* test-scene.c — scene files: values read as written, defaults, --set
+ * overrides, the round trip through the printer, and one-line errors
+ * that name file:line and the field for every kind of bad input. */
+#include "config.h"
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "sand.h"
+#include "tap.h"
+
+static char srcdir[1024];
+
+/* The text sand_scene_print writes, in a malloc'd string. */
+static char *print_scene(const sand_scene *s)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&buf, &len);
+    sand_scene_print(s, fp);
+    fclose(fp);
+    return buf;
+}
+
+/* The line of a test data file that carries the marker ERROR-HERE,
+ * found by reading the file (independent of the parser). */
+static int marked_line(const char *path)
+{
+    FILE *fp = fopen(path, "r");
+    char line[512];
+    int n = 0, found = 0;
+    if (!fp) return -1;
+    while (fgets(line, sizeof line, fp)) {
+        n++;
+        if (strstr(line, "ERROR-HERE")) { found = n; break; }
+    }
+    fclose(fp);
+    return found;
+}
+
+static void data_path(char *buf, size_t len, const char *name)
+{
+    snprintf(buf, len, "%s/tests/data/%s", srcdir, name);
+}
+
+/* Every built-in scene parses, prints, and reads back to the same text. */
+static void test_builtins_round_trip(void)
+{
+    int n = 0, ok_parse = 0, ok_trip = 0;
+    for (const sand_scene_builtin *b = sand_scene_builtins; b->name; b++) {
+        sand_scene s, t;
+        n++;
+        if (sand_scene_open(&s, b->name, NULL, 0)) {
+            tap_diag("%s: %s", b->name, sand_errmsg());
+            continue;
+        }
+        ok_parse += strcmp(s.name, b->name) == 0;
+        char *text = print_scene(&s);
+        if (sand_scene_parse(&t, text, "printed", NULL, 0) == SAND_OK) {
+            char *again = print_scene(&t);
+            /* The doubles are printed so that they read back exactly. */
+            int same = strcmp(text, again) == 0 && memcmp(&s.mat, &t.mat, sizeof s.mat) == 0 &&
+                       s.time.duration == t.time.duration && s.seed == t.seed &&
+                       s.geometry.kind == t.geometry.kind && s.n_walls == t.n_walls;
+            ok_trip += same;
+            if (!same) tap_diag("%s: printed scene differs when read back", b->name);
+            free(again);
+        } else {
+            tap_diag("%s: printed scene does not parse: %s", b->name, sand_errmsg());
+        }
+        free(text);
+    }
+    tap_ok(n >= 8, "at least 8 built-in scenes (%d)", n);
+    tap_ok(ok_parse == n, "every built-in scene parses and keeps its name (%d of %d)", ok_parse, n);
+    tap_ok(ok_trip == n, "every built-in scene round-trips through sand_scene_print (%d of %d)", ok_trip, n);
+    static const char *const want[] = {"pair-flat", "pair-equal", "vibration", "chain50",
+                                       "ice-chain100", "cake-compress", "cake-sound-rbd", "ccp-sound"};
+    int found = 0;
+    for (size_t k = 0; k < sizeof want / sizeof *want; k++) found += sand_scene_builtin_find(want[k]) != NULL;
+    tap_ok(found == 8, "the paper's experiments are built in by name (%d of 8)", found);
+}
+
+/* Values as written, and the defaults for what a file leaves out. */
+static void test_values_and_defaults(void)
+{
+    const char *text = "geometry = { kind = \"pair\"; r1 = 0.6e-4; r2 = 1e-4; speed = 120; };\n"
+                       "time = { duration = 2e-8; };\n";
+    sand_scene s;
+    int rc = sand_scene_parse(&s, text, "inline", NULL, 0);
+    tap_ok(rc == SAND_OK, "a minimal pair scene parses (%s)", rc ? sand_errmsg() : "ok");
+    tap_ok(s.geometry.r1 == 0.6e-4 && s.geometry.r2 == 1e-4 && s.geometry.speed == 120.0 &&
+               s.time.duration == 2e-8,
+           "numbers read as written (the integer 120 as the float 120.0)");
+    /* Defaults stated in PD08 sect. 2.4 and in sand.h. */
+    tap_ok(s.channels.damping && s.channels.damp_removed == 0.95 && s.channels.damp_periods == 100 &&
+               s.channels.damp_c == 0,
+           "default damping: 95 %% in 100 periods (PD08 sect. 2.4)");
+    tap_ok(s.time.steps_per_period == SAND_STEPS_PER_PERIOD_DEFAULT && s.time.dt == 0 &&
+               s.time.integrator == SAND_INT_VERLET,
+           "default time step: SAND_STEPS_PER_PERIOD_DEFAULT per period, velocity Verlet");
+    tap_ok(strcmp(s.mat.name, "silica") == 0 && s.mat.gamma == 25.0 && s.mat.E == 5.4e11,
+           "default material: silica (gamma 25 erg/cm^2, E 5.4e11 dyn/cm^2, PD08 table 1)");
+    tap_ok(s.output.csv_interval == 2e-8 / 1000 && s.output.events && s.output.xyz_interval == 0,
+           "default output: 1000 rows over the duration, events on, no frames");
+    tap_ok(s.geometry.gap == 1e-3 * 0.6e-4, "default pair gap: 1e-3 r1");
+
+    /* A material field by field, without a preset. */
+    const char *mat = "material = { name = \"rock\"; E = 1e11; nu = 0.2; gamma = 10.0; rho = 3.0; "
+                      "xi_crit = 1e-7; };\n"
+                      "geometry = { kind = \"chain\"; n = 5; radius = 1e-4; };\n"
+                      "time = { duration = 1e-8; };\n";
+    rc = sand_scene_parse(&s, mat, "inline", NULL, 0);
+    tap_ok(rc == SAND_OK && strcmp(s.mat.name, "rock") == 0 && s.mat.E == 1e11 && s.mat.nu == 0.2 &&
+               s.mat.gamma == 10.0 && s.mat.rho == 3.0 && s.mat.xi_crit == 1e-7 && s.mat.yield == 0 &&
+               s.material_preset[0] == '\0' && s.geometry.n == 5 && s.geometry.displacement == 0.5,
+           "a material given field by field; chain displacement defaults to 0.5 delta0 (PD08 3.2.2)");
+    const char *partial = "material = { E = 1e11; nu = 0.2; gamma = 10.0; rho = 3.0; };\n"
+                          "geometry = { kind = \"chain\"; n = 5; radius = 1e-4; };\n"
+                          "time = { duration = 1e-8; };\n";
+    rc = sand_scene_parse(&s, partial, "inline", NULL, 0);
+    tap_ok(rc != SAND_OK && strstr(sand_errmsg(), "inline:1: field 'material.xi_crit': missing"),
+           "a material without a preset needs every field: %s", sand_errmsg());
+}
+
+/* --set: applied, checked like the file, creating groups as needed. */
+static void test_overrides(void)
+{
+    sand_scene s;
+    const char *sets[] = {"time.duration=3e-9", "geometry.n=12", "channels.damping.on=false",
+                          "material=ice", "walls[1].speed=2.5", "observers=[\"energies\",\"contacts\"]",
+                          "name=short-cake"};
+    int rc = sand_scene_open(&s, "cake-compress", sets, 7);
+    tap_ok(rc == SAND_OK, "seven --set overrides on a built-in scene (%s)", rc ? sand_errmsg() : "ok");
+    tap_ok(s.time.duration == 3e-9 && s.geometry.n == 12 && !s.channels.damping &&
+               strcmp(s.mat.name, "ice") == 0 && s.mat.gamma == 370.0 && s.walls[1].speed == 2.5 &&
+               s.walls[0].speed == 0 && s.observers == (SAND_OBS_ENERGIES | SAND_OBS_CONTACTS) &&
+               strcmp(s.name, "short-cake") == 0,
+           "each override took effect; the rest is the built-in's");
+    const char *bad_type[] = {"time.duration=abc"};
+    rc = sand_scene_open(&s, "pair-equal", bad_type, 1);
+    tap_ok(rc != SAND_OK && strstr(sand_errmsg(), "--set: field 'time.duration': expected a duration > 0 s"),
+           "--set with a wrong type: %s", sand_errmsg());
+    const char *bad_key[] = {"time.dtt=1e-12"};
+    rc = sand_scene_open(&s, "pair-equal", bad_key, 1);
+    tap_ok(rc != SAND_OK && strstr(sand_errmsg(), "--set: field 'time.dtt': unknown key"),
+           "--set with an unknown key: %s", sand_errmsg());
+    const char *bad_range[] = {"geometry.speed=-1"};
+    rc = sand_scene_open(&s, "pair-equal", bad_range, 1);
+    tap_ok(rc != SAND_OK && strstr(sand_errmsg(), "--set: field 'geometry.speed': expected"),
+           "--set out of range: %s", sand_errmsg());
+    const char *bad_form[] = {"time.duration"};
+    rc = sand_scene_open(&s, "pair-equal", bad_form, 1);
+    tap_ok(rc != SAND_OK && strstr(sand_errmsg(), "expected key=value"), "--set without '=': %s",
+           sand_errmsg());
+    /* A kind change keeps the other kind's keys, which are then unknown. */
+    const char *kind[] = {"geometry.kind=chain"};
+    rc = sand_scene_open(&s, "pair-equal", kind, 1);
+    tap_ok(rc != SAND_OK && strstr(sand_errmsg(), "builtin:pair-equal:") &&
+               strstr(sand_errmsg(), "unknown key for geometry kind \"chain\""),
+           "keys of another geometry kind are rejected with their line: %s", sand_errmsg());
+}
+
+/* Each bad file: file:line of the offending setting, the field, one line. */
+static void test_bad_files(void)
+{
+    static const struct {
+        const char *file, *field, *what;
+    } cases[] = {
+        {"bad-syntax.cfg", NULL, "syntax error"},
+        {"bad-unknown-key.cfg", "time.steps_per_periode", "unknown key"},
+        {"bad-type.cfg", "geometry.radius", "expected a grain radius > 0 cm"},
+        {"bad-range.cfg", "channels.damping.removed", "expected a fraction of energy removed in (0, 1)"},
+        {"bad-missing-file.cfg", "geometry.path", "cannot open"},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof *cases; k++) {
+        char path[1100], want[1200];
+        data_path(path, sizeof path, cases[k].file);
+        int line = marked_line(path);
+        sand_scene s;
+        int rc = sand_scene_load(&s, path, NULL, 0);
+        const char *msg = sand_errmsg();
+        snprintf(want, sizeof want, "%s:%d: ", path, line);
+        int ok = rc != SAND_OK && line > 0 && strncmp(msg, want, strlen(want)) == 0 &&
+                 strstr(msg, cases[k].what) && !strchr(msg, '\n');
+        if (cases[k].field) {
+            char f[128];
+            snprintf(f, sizeof f, "field '%s'", cases[k].field);
+            ok = ok && strstr(msg, f);
+        }
+        tap_ok(ok, "%s: error at line %d: %s", cases[k].file, line, msg);
+    }
+    char path[1100];
+    data_path(path, sizeof path, "no-such-scene.cfg");
+    sand_scene s;
+    int rc = sand_scene_open(&s, path, NULL, 0);
+    tap_ok(rc == SAND_EIO && strstr(sand_errmsg(), "no-such-scene.cfg: cannot open"),
+           "a missing scene file: %s", sand_errmsg());
+    rc = sand_scene_open(&s, "no-such-builtin", NULL, 0);
+    tap_ok(rc != SAND_OK && strstr(sand_errmsg(), "no such built-in scene"), "an unknown scene name: %s",
+           sand_errmsg());
+    /* Structural checks that are not about one value. */
+    const char *nowalls = "geometry = { kind = \"chain\"; n = 5; radius = 1e-4; };\n"
+                          "time = { duration = 1e-8; };\nobservers = [ \"wall_force\" ];\n";
+    rc = sand_scene_parse(&s, nowalls, "inline", NULL, 0);
+    tap_ok(rc != SAND_OK && strstr(sand_errmsg(), "inline:3: field 'observers'"),
+           "a wall observer without walls: %s", sand_errmsg());
+    const char *cut = "geometry = { kind = \"pca\"; n = 50; radius = 1e-4;\n cut_diameter = 1e-3; };\n"
+                      "time = { duration = 1e-8; };\n";
+    rc = sand_scene_parse(&s, cut, "inline", NULL, 0);
+    tap_ok(rc != SAND_OK && strstr(sand_errmsg(), "field 'geometry.cut_height'"),
+           "half a cylinder cut: %s", sand_errmsg());
+    const char *notime = "geometry = { kind = \"chain\"; n = 5; radius = 1e-4; };\n";
+    rc = sand_scene_parse(&s, notime, "inline", NULL, 0);
+    tap_ok(rc != SAND_OK && strstr(sand_errmsg(), "field 'time': missing"), "no time group: %s",
+           sand_errmsg());
+}
+
+/* A file geometry: the path is taken relative to the scene file. */
+static void test_file_geometry(void)
+{
+    char path[1100];
+    data_path(path, sizeof path, "good-file.cfg");
+    sand_scene s;
+    int rc = sand_scene_load(&s, path, NULL, 0);
+    tap_ok(rc == SAND_OK && s.geometry.kind == SAND_GEOM_FILE && strstr(s.geometry.path, "tests/data/two-grains.xyz") &&
+               s.seed == 7 && !s.channels.roll && !s.channels.damping && s.time.steps_per_period == 40,
+           "good-file.cfg: file geometry resolved next to the scene (%s)", rc ? sand_errmsg() : s.geometry.path);
+}
+
+int main(void)
+{
+    const char *top = getenv("top_srcdir");
+    snprintf(srcdir, sizeof srcdir, "%s", top ? top : ".");
+    tap_plan(4 + 9 + 7 + 10 + 1);
+    test_builtins_round_trip();
+    test_values_and_defaults();
+    test_overrides();
+    test_bad_files();
+    test_file_geometry();
+    return tap_done();
+}
