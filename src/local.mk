@@ -7,7 +7,7 @@ SAND_FOUNDATION_SRC = src/error.c src/material.c src/jkr.c src/plastic.c
 SAND_SIM_SRC = src/sim.c src/contact.c src/integrate.c src/cells.c
 noinst_HEADERS += src/sim_internal.h
 # Scene builders.
-SAND_BUILD_SRC = src/build.c src/build_rng.c src/build_aggregate.c \
+SAND_BUILD_SRC = src/build.c src/build_rng.c src/build_pca.c src/build_rbd.c \
 	src/build_cylinder.c src/build_internal.h
 # Scenes and outputs.
 SAND_SCENE_SRC = src/scene.c src/scene_builtin.c src/scene_run.c src/output.c src/xyz.c

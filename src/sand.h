@@ -427,7 +427,7 @@ int sand_build_chain(sand_grains *g, const sand_material *m, double r,
  * first reach the equilibrium distance of a grain (no restructuring).
  * The first grain sits at the origin. BPCA is the same aggregate.
  * Its density falls with the distance from the centroid (measured, 0.6 um
- * grains, 20,000-grain PCA: phi 0.27 in the inner 2 um, ~0.19 averaged
+ * grains, 20,000-grain PCA: phi ~0.28 in the inner 2 um, ~0.19 averaged
  * over the inner 9 um, 0.14 in the shell at 20 um). */
 int sand_build_pca(sand_grains *g, const sand_material *m, double r,
                    size_t n, uint64_t seed);

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "build_internal.h"
 #include "sand.h"
 #include "tap.h"
 
@@ -164,6 +165,13 @@ static void test_aggregates(void)
     rc |= sand_build_bpca(&c, &silica, r06, 1500, 12);
     tap_ok(rc == 0 && a.n == 1500, "pca: 1500 grains built");
     check_aggregate("pca", &a, &b, &c, D, NAN);
+
+    /* the grid walk finds the same first hits as testing every grain */
+    rc = sand_build_pca_method(&a, &silica, r06, 3000, 21, 1);
+    rc |= sand_build_pca_method(&b, &silica, r06, 3000, 21, 2);
+    rc |= sand_build_pca_method(&c, &silica, r06, 6000, 22, 0);
+    tap_ok(rc == 0 && same_grains(&a, &b) && c.n == 6000,
+           "pca: the grid walk builds the same 3000-grain aggregate as the brute-force search");
 
     rc = sand_build_rbd(&a, &silica, r06, 1500, 30 * r06, 0, 5);
     rc |= sand_build_rbd(&b, &silica, r06, 1500, 30 * r06, 0, 5);
@@ -366,11 +374,11 @@ static void test_paper_cake(void)
 {
     /* The PCA is densest at its centre (the core keeps being filled while
      * it is near the surface): phi in shells about the centroid of a
-     * 20,000-grain PCA falls from 0.27 (0-2 um) to 0.14 (20 um). A cylinder
+     * 20,000-grain PCA falls from 0.27-0.30 (0-2 um) to 0.14 (20 um). A cylinder
      * whose corners reach 9.3 um is converged once the aggregate is well
      * beyond that: 3000 grains (radius of gyration 13 um) and 4500 agree.
-     * Measured over 100 seeds (3000 grains): phi = 0.192 +- 0.007 (sd),
-     * N = 383 +- 14. */
+     * Measured over 100 seeds (3000 grains): phi = 0.192 +- 0.008 (sd),
+     * N = 383 +- 16; over 30 seeds of 10,000 grains: 0.194 +- 0.008. */
     const int ns = 12;
     double pm, ps, nm, nsd, pm2, ps2, nm2, nsd2;
     cake(3000, ns, 0, &pm, &ps, &nm, &nsd);
@@ -399,8 +407,8 @@ static void test_paper_cake(void)
                  100 * (pool / 0.146 - 1), (pool - 0.146) / sd);
     /* The paper's numbers come out of a small aggregate, its cut not filling
      * the cylinder's corners. The cut's mean count against the size grown,
-     * measured over 400 seeds each: 350 -> 257, 400 -> 275, 450 -> 290,
-     * 500 -> 302 grains. 450 is the size that holds the paper's 291. */
+     * measured over 400 seeds each: 350 -> 258, 400 -> 275, 450 -> 290,
+     * 500 -> 303 grains (sd 14-16). 450 is the size that holds the paper's 291. */
     const int nq = 64;
     double qm, qs, qn, qnsd;
     cake(450, nq, 200, &qm, &qs, &qn, &qnsd);

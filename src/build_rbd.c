@@ -1,8 +1,7 @@
 #include "config.h"
-/* build_aggregate.c — hit-and-stick aggregates: ballistic particle-cluster
- * aggregation (PCA, PD08 sect. 3.1.1) and random ballistic deposition (RBD,
- * the laboratory cakes of Blum & Schraepler 2004). A grain travels on a
- * straight line and sticks, without restructuring, where its centre first
+/* build_rbd.c — random ballistic deposition (RBD, the laboratory cakes of
+ * Blum & Schraepler 2004), hit-and-stick as the PCA (build_pca.c). A grain
+ * falls along -z and sticks, without restructuring, where its centre first
  * comes within the JKR equilibrium distance D = r_i + r - delta0 of a grain
  * already there. Since every other grain is still at least D away at that
  * moment, no pair ever overlaps by more than delta0. */
@@ -13,104 +12,8 @@
 #include "sand.h"
 
 /* Give up on a drop after this many consecutive misses (only reachable
- * with a pathological geometry: the aggregate always covers part of the
- * launch disc). */
+ * with a pathological geometry). */
 #define SAND_BUILD_MAX_MISSES 100000000UL
-
-/* Two unit vectors spanning the plane normal to the unit vector d. */
-static void plane_basis(const double d[3], double e1[3], double e2[3])
-{
-    /* cross d with the axis it is least aligned with */
-    double t[3] = {0.0, 0.0, 0.0};
-    int k = fabs(d[0]) < fabs(d[1]) ? (fabs(d[0]) < fabs(d[2]) ? 0 : 2)
-                                    : (fabs(d[1]) < fabs(d[2]) ? 1 : 2);
-    t[k] = 1.0;
-    e1[0] = d[1] * t[2] - d[2] * t[1];
-    e1[1] = d[2] * t[0] - d[0] * t[2];
-    e1[2] = d[0] * t[1] - d[1] * t[0];
-    double n = sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
-    for (int i = 0; i < 3; i++)
-        e1[i] /= n;
-    e2[0] = d[1] * e1[2] - d[2] * e1[1];
-    e2[1] = d[2] * e1[0] - d[0] * e1[2];
-    e2[2] = d[0] * e1[1] - d[1] * e1[0];
-}
-
-int sand_build_pca(sand_grains *g, const sand_material *m, double r,
-                   size_t n, uint64_t seed)
-{
-    sand_grains_free(g);
-    if (n < 1)
-        return sand_error(SAND_EINVAL, "pca: n must be >= 1");
-    double delta0;
-    int rc = sand_build_delta0(m, r, r, &delta0);
-    if (rc)
-        return rc;
-    const double D = 2.0 * r - delta0; /* JKR equilibrium distance (PD08 eq. 5) */
-    const double D2 = D * D;
-    sand_rng rng;
-    sand_rng_seed(&rng, seed);
-    rc = sand_grains_add(g, (double[3]){0.0, 0.0, 0.0}, r);
-    double sum[3] = {0.0, 0.0, 0.0}; /* sum of centres, for the centroid */
-    double reach = 0.0;              /* largest |x_i - centroid| */
-    unsigned long misses = 0;
-    while (!rc && g->n < n) {
-        double c[3] = {sum[0] / (double)g->n, sum[1] / (double)g->n,
-                       sum[2] / (double)g->n};
-        double d[3], e1[3], e2[3];
-        sand_rng_direction(&rng, d);
-        plane_basis(d, e1, e2);
-        /* impact parameter uniform over the disc that covers the aggregate */
-        double bmax = reach + D;
-        double b = bmax * sqrt(sand_rng_uniform(&rng));
-        double phi = 2.0 * M_PI * sand_rng_uniform(&rng);
-        double o[3]; /* a point of the line, p(t) = o + t d */
-        for (int k = 0; k < 3; k++)
-            o[k] = c[k] + b * (cos(phi) * e1[k] + sin(phi) * e2[k]);
-        double t_hit = INFINITY;
-        for (size_t i = 0; i < g->n; i++) {
-            double w0 = g->x[i][0] - o[0], w1 = g->x[i][1] - o[1],
-                   w2 = g->x[i][2] - o[2];
-            double tc = w0 * d[0] + w1 * d[1] + w2 * d[2];
-            double q = w0 * w0 + w1 * w1 + w2 * w2 - tc * tc; /* miss distance^2 */
-            if (q < D2) {
-                double t = tc - sqrt(D2 - q); /* entry into the sphere of radius D */
-                if (t < t_hit)
-                    t_hit = t;
-            }
-        }
-        if (!isfinite(t_hit)) {
-            if (++misses > SAND_BUILD_MAX_MISSES)
-                rc = sand_error(SAND_ENOCONV, "pca: %lu misses in a row", misses);
-            continue;
-        }
-        misses = 0;
-        double p[3] = {o[0] + t_hit * d[0], o[1] + t_hit * d[1], o[2] + t_hit * d[2]};
-        rc = sand_grains_add(g, p, r);
-        if (rc)
-            break;
-        for (int k = 0; k < 3; k++)
-            sum[k] += p[k];
-        /* the centroid moved: recompute the reach (O(n), as the search) */
-        double cn[3] = {sum[0] / (double)g->n, sum[1] / (double)g->n,
-                        sum[2] / (double)g->n};
-        reach = 0.0;
-        for (size_t i = 0; i < g->n; i++) {
-            double w0 = g->x[i][0] - cn[0], w1 = g->x[i][1] - cn[1],
-                   w2 = g->x[i][2] - cn[2];
-            double s = w0 * w0 + w1 * w1 + w2 * w2;
-            if (s > reach)
-                reach = s;
-        }
-        reach = sqrt(reach);
-    }
-    if (rc) {
-        sand_grains_free(g);
-        return rc;
-    }
-    g->seed = seed;
-    return SAND_OK;
-}
 
 /* RBD: columns of a 2-D bin grid over the square, each listing the grains
  * whose centres fall in it, so a drop looks at the 3x3 bins around it. */
