@@ -55,7 +55,6 @@ double val_calibrated_h(double *yield)
 
 static int case_h(val_ctx *c, val_row *r)
 {
-    (void)c;
     val_row_init(r, "calib-h-asp", "asperity volume per unit area h_asp fitted to Poppe et al. 2000", "cm");
     const calib_point *pts;
     size_t n;
@@ -87,6 +86,25 @@ static int case_h(val_ctx *c, val_row *r)
     if (!(chi[0] >= f->chi2 * (1 - 1e-9) && chi[1] >= f->chi2 * (1 - 1e-9))) {
         r->status = VAL_FAIL;
         val_note(r, "not a minimum: chi^2 %.9g, %.9g around %.9g", chi[0], chi[1], f->chi2);
+    }
+    /* v_crit(r) for the report's figure (PD08 fig. 1). */
+    val_file vf;
+    if (!c->quick && val_file_open(&vf, c->outdir, "vcrit_size.csv") == SAND_OK) {
+        fprintf(vf.f, "radius_um,vcrit_jkr_m_s,vcrit_calibrated_m_s,vcrit_minus_m_s,vcrit_plus_m_s\n");
+        for (int k = 0; k <= 40; k++) {
+            calib_point q = pts[0];
+            q.r = 0.1e-4 * pow(50.0, k / 40.0);
+            q.flat = 1;
+            double v0, v, vm = NAN, vp = NAN;
+            calib_vcrit(&q, Y, 0, &v0);
+            calib_vcrit(&q, Y, f->h, &v);
+            if (f->sigma_h < f->h) {
+                calib_vcrit(&q, Y, f->h - f->sigma_h, &vm);
+                calib_vcrit(&q, Y, f->h + f->sigma_h, &vp);
+            }
+            fprintf(vf.f, "%.6g,%.8g,%.8g,%.8g,%.8g\n", q.r * 1e4, v0 / 100, v / 100, vm / 100, vp / 100);
+        }
+        val_file_close(&vf, 1);
     }
     val_note(r, "h_asp = %.4g +- %.2g cm (1 sigma); chi^2 = %.3g for %d dof (scaled sigma %.2g cm)",
              f->h, f->sigma_h, f->chi2, f->dof, f->sigma_h_scaled);

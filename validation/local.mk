@@ -14,7 +14,7 @@ validation_sand_validate_SOURCES = validation/sand-validate.c \
 	validation/val_models.h validation/val_chain.h \
 	validation/cases_analytic.c validation/cases_calib.c \
 	validation/cases_ref.c validation/cases_pair.c validation/cases_sim.c \
-	validation/sim_pair.c
+	validation/sim_pair.c validation/cases_wp.c
 validation_sand_validate_CPPFLAGS = $(AM_CPPFLAGS) $(VAL_DATA_DEFS)
 validation_sand_validate_LDADD = validation/libval.a reference/libsandref.a \
 	src/libsand.a $(SUNDIALS_LIBS) $(GSL_LIBS) $(LIBCONFIG_LIBS) -lm
@@ -33,3 +33,7 @@ clean-local: clean-results
 .PHONY: clean-results
 clean-results:
 	-rm -rf results
+
+# make check: the quick subset, through the TAP driver.
+TESTS += tests/test-val-quick.sh
+EXTRA_DIST += tests/test-val-quick.sh

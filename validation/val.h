@@ -93,6 +93,7 @@ extern const val_case val_cases_analytic[];
 extern const val_case val_cases_ref[];
 extern const val_case val_cases_sim[];
 extern const val_case val_cases_pair[];
+extern const val_case val_cases_wp[];
 extern const val_case val_cases_calib[];
 
 #endif

@@ -1,0 +1,173 @@
+#!/usr/bin/env python3
+"""Build reports/out/report.html (self-contained, PNGs embedded as base64)
+from the CSVs sand-validate writes. It only reads; the C driver computes."""
+import base64, csv, html, io, os, sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+
+def read(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def num(x):
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def png(fig, outdir, name):
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    fig.savefig(os.path.join(outdir, name + ".png"), dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return '<img alt="%s" src="data:image/png;base64,%s">' % (name, base64.b64encode(buf.getvalue()).decode())
+
+
+def fig_vcrit(res, data, outdir):
+    rows = read(os.path.join(res, "vcrit_size.csv"))
+    r = [num(x["radius_um"]) for x in rows]
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    ax.loglog(r, [num(x["vcrit_jkr_m_s"]) for x in rows], "s-", ms=3, label="JKR only (no asperities)")
+    ax.loglog(r, [num(x["vcrit_calibrated_m_s"]) for x in rows], "D-", ms=3, label="with calibrated asperities")
+    ax.fill_between(r, [num(x["vcrit_minus_m_s"]) for x in rows], [num(x["vcrit_plus_m_s"]) for x in rows],
+                    alpha=0.25, label="calibration 1 sigma")
+    pts = [l for l in open(data) if l.strip() and not l.startswith("#")][1:]
+    for l in pts:
+        f = l.split(",")
+        ax.errorbar(float(f[0]), float(f[1]), yerr=float(f[2]), fmt="^k", capsize=3)
+    ax.plot([], [], "^k", label="Poppe et al. 2000")
+    ax.set_xlabel("grain radius [um] (on a flat silica target)")
+    ax.set_ylabel("critical sticking velocity [m/s]")
+    ax.legend(fontsize=8)
+    ax.grid(True, which="both", alpha=0.3)
+    return png(fig, outdir, "vcrit_size")
+
+
+def fig_vibration(res, outdir):
+    rows = read(os.path.join(res, "vibration.csv"))
+    fig, axs = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+    for ax, d in zip(axs, ["undamped", "damped"]):
+        for model, ls in [("reference", "-"), ("simulator", ":")]:
+            sel = [x for x in rows if x["damping"] == d and x["model"] == model]
+            t = [num(x["t_periods"]) for x in sel]
+            for key, lab in [("E_tot_erg", "total"), ("E_kin_erg", "kinetic"), ("E_pot_erg", "potential")]:
+                ax.plot(t, [num(x[key]) for x in sel], ls, lw=0.8, label="%s %s" % (model, lab))
+        ax.set_title("%s (a)" % d if d == "undamped" else "%s: 95 %% in 100 periods (b)" % d)
+        ax.set_xlabel("time [small-amplitude periods]")
+    axs[0].set_ylabel("vibration energy above equilibrium [erg]")
+    axs[1].legend(fontsize=7)
+    return png(fig, outdir, "vibration")
+
+
+def fig_restitution(res, outdir):
+    rows = read(os.path.join(res, "restitution.csv"))
+    x = [num(r["v_m_s"]) for r in rows]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.semilogx(x, [num(r["e_analytic"]) for r in rows], "-", label="sqrt(1 - v_c^2/v^2)")
+    ax.semilogx(x, [num(r["e_reference"]) for r in rows], "o", mfc="none", label="reference (CVODE)")
+    ax.semilogx(x, [num(r["e_simulated"]) for r in rows], "x", label="simulator")
+    ax.set_xlabel("impact speed [m/s] (0.6 um silica on a flat, pure JKR)")
+    ax.set_ylabel("coefficient of restitution")
+    ax.legend(fontsize=8)
+    ax.grid(True, alpha=0.3)
+    return png(fig, outdir, "restitution")
+
+
+def fig_chain(res, outdir):
+    rows = read(os.path.join(res, "chain_pulse.csv"))
+    t = sorted(set(num(r["t_s"]) for r in rows))
+    g = sorted(set(int(r["grain"]) for r in rows))
+    z = np.full((len(t), len(g)), np.nan)
+    ti = {v: i for i, v in enumerate(t)}
+    for r in rows:
+        z[ti[num(r["t_s"])], int(r["grain"])] = num(r["displacement_delta0"])
+    fig, ax = plt.subplots(figsize=(6, 4))
+    im = ax.imshow(z, aspect="auto", origin="lower", cmap="RdBu_r",
+                   extent=[g[0] - 0.5, g[-1] + 0.5, t[0] * 1e9, t[-1] * 1e9], vmin=-0.5, vmax=0.5)
+    fig.colorbar(im, label="displacement [delta0]")
+    ax.set_xlabel("grain")
+    ax.set_ylabel("time [ns]")
+    ax.set_title("pulse along a chain of 50 x 0.6 um silica grains")
+    return png(fig, outdir, "chain_pulse")
+
+
+def fig_workprecision(res, outdir):
+    rows = read(os.path.join(res, "workprecision.csv"))
+    studies = sorted(set(r["study"] for r in rows))
+    fig, axs = plt.subplots(1, len(studies), figsize=(4 * len(studies), 3.6))
+    for ax, st in zip(np.atleast_1d(axs), studies):
+        for integ, m in [("verlet", "o-"), ("euler", "s--")]:
+            sel = [r for r in rows if r["study"] == st and r["integrator"] == integ and num(r["rel_error"]) > 0]
+            ax.loglog([num(r["cpu_s"]) for r in sel], [num(r["rel_error"]) for r in sel], m, label=integ)
+        ax.set_title(st)
+        ax.set_xlabel("CPU [s]")
+        ax.grid(True, which="both", alpha=0.3)
+    np.atleast_1d(axs)[0].set_ylabel("relative error")
+    np.atleast_1d(axs)[0].legend(fontsize=8)
+    return png(fig, outdir, "workprecision")
+
+
+def table(rows, cols, cls=None):
+    out = ["<table><tr>%s</tr>" % "".join("<th>%s</th>" % html.escape(c) for c in cols)]
+    for r in rows:
+        c = cls(r) if cls else ""
+        out.append('<tr class="%s">%s</tr>' % (c, "".join("<td>%s</td>" % html.escape(r.get(k, "") or "") for k in cols)))
+    out.append("</table>")
+    return "\n".join(out)
+
+
+def main():
+    if len(sys.argv) != 4:
+        sys.exit("usage: report.py RESULTS_DIR MEASUREMENTS_CSV OUT_DIR")
+    res, data, outdir = sys.argv[1:]
+    os.makedirs(outdir, exist_ok=True)
+    parts = []
+    for title, fn in [("Critical sticking velocity against grain size (PD08 fig. 1)", lambda: fig_vcrit(res, data, outdir)),
+                      ("Vibration energy without and with damping (PD08 fig. 2)", lambda: fig_vibration(res, outdir)),
+                      ("Coefficient of restitution", lambda: fig_restitution(res, outdir)),
+                      ("Pulse along the chain", lambda: fig_chain(res, outdir)),
+                      ("Work-precision: error against CPU cost", lambda: fig_workprecision(res, outdir))]:
+        try:
+            parts.append("<h2>%s</h2>\n%s" % (html.escape(title), fn()))
+        except (OSError, KeyError, ValueError) as e:
+            parts.append("<h2>%s</h2><p class='fail'>missing: %s</p>" % (html.escape(title), html.escape(str(e))))
+    val = read(os.path.join(res, "validation.csv"))
+    st = lambda r: {"pass": "pass", "fail": "fail", "disagrees-with-paper": "finding"}.get(r["status"], "")
+    n = {k: sum(1 for r in val if r["status"] == k) for k in ["pass", "fail", "disagrees-with-paper", "skipped"]}
+    head = ("<p>%d cases: %d pass, %d fail, %d findings (the paper disagrees with the code and the analytic "
+            "value), %d skipped.</p>" % (len(val), n["pass"], n["fail"], n["disagrees-with-paper"], n["skipped"]))
+    vt = table(val, ["id", "quantity", "unit", "analytic", "reference", "simulated", "paper", "tolerance",
+                     "tolerance_source", "paper_tolerance", "status", "note", "cpu_s", "analytic_formula"], st)
+    wp = table(read(os.path.join(res, "workprecision.csv")),
+               ["study", "integrator", "steps_per_period", "dt_s", "value", "exact", "rel_error", "cpu_s", "observed_order"])
+    try:
+        ex = table(read(os.path.join(res, "extremes.csv")),
+                   ["id", "what", "parameter", "unit", "expected", "got", "tolerance", "outcome", "message"],
+                   lambda r: {"right": "pass", "WRONG": "fail"}.get(r["outcome"], "finding"))
+    except OSError:
+        ex = "<p>no extremes.csv</p>"
+    doc = """<!DOCTYPE html><html><head><meta charset="utf-8"><title>sand validation report</title>
+<style>body{font-family:sans-serif;max-width:1400px;margin:auto}table{border-collapse:collapse;font-size:12px}
+td,th{border:1px solid #bbb;padding:2px 4px;vertical-align:top}tr.pass td{background:#e8f6e8}
+tr.fail td{background:#f8d0d0}tr.finding td{background:#fff2c8}img{max-width:100%%}</style></head><body>
+<h1>sand: validation against theory, the CVODE reference and Paszun &amp; Dominik 2008</h1>
+<h2>Validation table</h2>%s%s
+%s
+<h2>Extremes</h2>%s
+<h2>Work-precision table</h2>%s
+</body></html>""" % (head, vt, "\n".join(parts), ex, wp)
+    tmp = os.path.join(outdir, "report.html.tmp")
+    with open(tmp, "w") as f:
+        f.write(doc)
+    os.replace(tmp, os.path.join(outdir, "report.html"))
+    print("wrote %s" % os.path.join(outdir, "report.html"))
+
+
+if __name__ == "__main__":
+    main()
