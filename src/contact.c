@@ -107,6 +107,24 @@ static void tangential_state(const sim_contact *c, double ri, double rj,
     *Ut = 0.5 * p->k_twist * q->phi * q->phi;
 }
 
+/* Energy dissipated by a slip of a spring k from s_old (the last step,
+ * after its slip) through s_pre (this step, before the slip) back to
+ * s_new: the work the integrator did on the spring, by the trapezoid rule
+ * k (s_old + s_new)/2 . (s_pre - s_old), minus the rise of its energy.
+ * In steady slip this is k s_crit per unit slip (DT97), with no excess
+ * from the step's overshoot; for an elastic step it would be zero. */
+static double slip_loss(const sand_sim *sim, double k, const double s_old[3],
+                        const double s_pre[3], const double s_new[3])
+{
+    double w0, w1, w = 0, du = 0;
+    work_weights(sim, &w0, &w1);   /* symplectic Euler: the left point */
+    for (int d = 0; d < 3; d++) {
+        w += (w0 * s_old[d] + w1 * s_new[d]) * (s_pre[d] - s_old[d]);
+        du += 0.5 * (s_new[d] * s_new[d] - s_old[d] * s_old[d]);
+    }
+    return k * (w - du);
+}
+
 /* Forces and torques of the contact at its current state; the pointers
  * have been turned with the grains. Returns the events it emits through
  * sim. fi, ti: force/torque on i; fj, tj: on j (a wall's are recorded). */
@@ -124,17 +142,21 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
 
     if ((ch & SAND_CH_ROLL) && dot3(xi, xi) > p->xi_roll * p->xi_roll) {
         /* Rolling limit (DT97, W07): move both pointers back so that
-         * |xi| = xi_crit, with r_i e_i = r_j e_j so that zeta is unchanged. */
-        double x = sqrt(dot3(xi, xi)), f = 1.0 - p->xi_roll / x;
-        double before = Ur + ((ch & SAND_CH_SLIDE) ? Us : 0.0);
-        for (int k = 0; k < 3; k++) {
-            q->n1[k] -= f * xi[k] / ri;
-            q->n2[k] -= f * xi[k] / rj;
+         * |xi| = xi_crit, with r_i e_i = r_j e_j so that zeta is unchanged
+         * (to first order; repeated for the normalisation). */
+        double pre[3];
+        memcpy(pre, xi, sizeof pre);
+        for (int it = 0; it < 4 && dot3(xi, xi) > p->xi_roll * p->xi_roll; it++) {
+            double f = 1.0 - p->xi_roll / sqrt(dot3(xi, xi));
+            for (int k = 0; k < 3; k++) {
+                q->n1[k] -= f * xi[k] / ri;
+                q->n2[k] -= f * xi[k] / rj;
+            }
+            normalize3(q->n1);
+            normalize3(q->n2);
+            tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta);
         }
-        normalize3(q->n1);
-        normalize3(q->n2);
-        tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta);
-        double lost = before - (Ur + ((ch & SAND_CH_SLIDE) ? Us : 0.0));
+        double lost = slip_loss(sim, p->k_roll, q->xi, pre, xi);
         sim->e.diss_roll += lost;
         sim->counts.roll_slips++;
         rc = sim_event_push(sim, SAND_EV_ROLL, q->i, q->j, q->j_is_wall, lost);
@@ -143,16 +165,19 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
     if ((ch & SAND_CH_SLIDE) && dot3(zeta, zeta) > p->xi_slide * p->xi_slide) {
         /* Sliding limit (W07): move the pointers so that |zeta| = xi_slide,
          * with e_i = -e_j so that xi is unchanged. */
-        double z = sqrt(dot3(zeta, zeta)), f = (1.0 - p->xi_slide / z) / (ri + rj);
-        double before = Us + ((ch & SAND_CH_ROLL) ? Ur : 0.0);
-        for (int k = 0; k < 3; k++) {
-            q->n1[k] -= f * zeta[k];
-            q->n2[k] += f * zeta[k];
+        double pre[3];
+        memcpy(pre, zeta, sizeof pre);
+        for (int it = 0; it < 4 && dot3(zeta, zeta) > p->xi_slide * p->xi_slide; it++) {
+            double f = (1.0 - p->xi_slide / sqrt(dot3(zeta, zeta))) / (ri + rj);
+            for (int k = 0; k < 3; k++) {
+                q->n1[k] -= f * zeta[k];
+                q->n2[k] += f * zeta[k];
+            }
+            normalize3(q->n1);
+            normalize3(q->n2);
+            tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta);
         }
-        normalize3(q->n1);
-        normalize3(q->n2);
-        tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta);
-        double lost = before - (Us + ((ch & SAND_CH_ROLL) ? Ur : 0.0));
+        double lost = slip_loss(sim, p->k_slide, q->zeta, pre, zeta);
         sim->e.diss_slide += lost;
         sim->counts.slide_slips++;
         rc = sim_event_push(sim, SAND_EV_SLIDE, q->i, q->j, q->j_is_wall, lost);
@@ -160,14 +185,18 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
     }
     if ((ch & SAND_CH_TWIST) && fabs(q->phi) > p->phi_twist) {
         /* Twisting limit (W07): the angle slips back to phi_crit. */
-        double before = Ut;
+        double pre = q->phi;
         q->phi = copysign(p->phi_twist, q->phi);
         Ut = 0.5 * p->k_twist * q->phi * q->phi;
-        sim->e.diss_twist += before - Ut;
+        /* the same rule as slip_loss, in one dimension */
+        double o[3] = {c->phi_prev, 0, 0}, b[3] = {pre, 0, 0}, a[3] = {q->phi, 0, 0};
+        double lost = slip_loss(sim, p->k_twist, o, b, a);
+        sim->e.diss_twist += lost;
         sim->counts.twist_slips++;
-        rc = sim_event_push(sim, SAND_EV_TWIST, q->i, q->j, q->j_is_wall, before - Ut);
+        rc = sim_event_push(sim, SAND_EV_TWIST, q->i, q->j, q->j_is_wall, lost);
         if (rc) return rc;
     }
+    c->phi_prev = q->phi;
     memcpy(q->xi, xi, sizeof xi);
     memcpy(q->zeta, zeta, sizeof zeta);
     c->Ur = (ch & SAND_CH_ROLL) ? Ur : 0.0;

@@ -327,7 +327,8 @@ int sand_sim_set_steps_per_period(sand_sim *sim, double steps_per_period);
 /* An explicit time step [s] (> 0) overrides steps_per_period; 0 = automatic. */
 int sand_sim_set_dt(sand_sim *sim, double dt);
 /* Instability: the run stops with SAND_EUNSTABLE when total energy grows
- * by more than tol * scale above its start (default 1e-2), checked every
+ * by more than tol * scale above its start (default 0.1: Verlet's own
+ * error at 10 steps per period is ~8e-2 after a collision), checked every
  * check_every steps (default 1000, and at each sample). */
 int sand_sim_set_energy_check(sand_sim *sim, double tol, uint64_t check_every);
 

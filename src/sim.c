@@ -34,7 +34,7 @@ sand_sim *sand_sim_alloc(const sand_material *m)
     s->damp_periods = 100.0;
     s->integ = SAND_INT_VERLET;
     s->steps_per_period = SAND_STEPS_PER_PERIOD_DEFAULT;
-    s->energy_tol = 1e-2;
+    s->energy_tol = 0.1;
     s->check_every = 1000;
     return s;
 }

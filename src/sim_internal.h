@@ -28,6 +28,7 @@ typedef struct sim_contact {
     double delta_prev;/* overlap at the previous step */
     double Ut;        /* tangential spring energy (roll + slide + twist) */
     double Ur, Us, Ut_w; /* per channel */
+    double phi_prev;  /* twisting angle at the last evaluation (after any slip) */
 } sim_contact;
 
 /* A velocity change to apply after the step (event energy corrections). */
