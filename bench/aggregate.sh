@@ -23,6 +23,7 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/sand-bench.XXXXXX")
 trap 'rm -rf "$work"' EXIT INT TERM
 
 median() { sort -g | awk '{a[NR] = $1} END {if (NR == 0) exit 1; m = int((NR + 1) / 2); print (NR % 2) ? a[m] : (a[m] + a[m + 1]) / 2}'; }
+minimum() { sort -g | head -1; }
 kv() { sed -n "s/^$1=//p" "$2"; }
 
 # one core for both: no OpenMP threads, one MPI rank, no accelerator suffix
@@ -66,7 +67,9 @@ for n in $SIZES; do
         tl=n/a; ratio=n/a
     fi
     printf '%8s %7s %16.1f %16s %14s\n' "$n" "$steps" "$ts" "$tl" "$ratio"
-    echo "#   sand runs: $(tr '\n' ' ' < "$work/sand.t")| energy drift $(kv energy_rel_drift "$work/sand.kv"), contacts $(kv contacts "$work/sand.kv")"
-    [ -s "$work/lmp.t" ] && echo "#   LAMMPS runs: $(tr '\n' ' ' < "$work/lmp.t")"
+    echo "#   sand runs: $(tr '\n' ' ' < "$work/sand.t")(min $(minimum < "$work/sand.t")) | energy drift $(kv energy_rel_drift "$work/sand.kv"), contacts $(kv contacts "$work/sand.kv")"
+    if [ -s "$work/lmp.t" ]; then
+        echo "#   LAMMPS runs: $(tr '\n' ' ' < "$work/lmp.t")(min $(minimum < "$work/lmp.t"))"
+    fi
 done
-echo "(LAMMPS/sand > 1: sand is faster)"
+echo "(LAMMPS/sand > 1: sand is faster; runs alternate sand/LAMMPS, so a busy machine slows both)"
