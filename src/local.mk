@@ -16,3 +16,10 @@ src_libsand_a_SOURCES = $(SAND_FOUNDATION_SRC) $(SAND_SIM_SRC) \
 	$(SAND_BUILD_SRC) $(SAND_SCENE_SRC)
 
 # The sand command (main.c) is added by the scenes part.
+bin_PROGRAMS += src/sand
+src_sand_SOURCES = src/main.c
+src_sand_LDADD = src/libsand.a $(LIBCONFIG_LIBS) $(GSL_LIBS) -lm
+# Scene files: the built-in scenes as files to copy and edit.
+EXTRA_DIST += scenes/pair-flat.cfg scenes/pair-equal.cfg scenes/vibration.cfg \
+	scenes/chain50.cfg scenes/ice-chain100.cfg scenes/cake-compress.cfg \
+	scenes/cake-sound-rbd.cfg scenes/ccp-sound.cfg

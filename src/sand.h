@@ -623,8 +623,10 @@ typedef struct sand_output_info {
 } sand_output_info;
 
 /* CSV: leading "# " lines (sand version, scene, seed, units), then one
- * header row of column names (with units), then rows. numpy reads it with
- * genfromtxt(f, delimiter=',', names=True). */
+ * header row of column names (with units), then rows. pandas:
+ * read_csv(f, comment='#'); numpy (whose names=True would take the first
+ * comment line for the names): genfromtxt((l for l in open(f) if
+ * l[0] != '#'), delimiter=',', names=True). */
 int sand_csv_header(FILE *fp, const sand_output_info *info, const char *what,
                     int ncol, const char *const *columns);
 int sand_csv_row(FILE *fp, int ncol, const double *values);

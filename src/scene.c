@@ -395,6 +395,10 @@ static int parse_geometry(const scene_ctx *c, const config_setting_t *root, sand
         FILE *fp = fopen(G->path, "r");
         if (!fp) return bad(c, ps, NULL, "cannot open '%s': %s", G->path, strerror(errno));
         fclose(fp);
+        /* Absolute, so that the printed scene works from anywhere. */
+        char *abs = realpath(G->path, NULL);
+        if (abs && strlen(abs) < sizeof G->path) strcpy(G->path, abs);
+        free(abs);
         break;
     }
     }

@@ -203,6 +203,7 @@ typedef struct scene_run {
     double *row;
     double *t_resp;       /* first-response time per grain (NAN: none yet) */
     size_t n_waiting;     /* grains still to respond */
+    double t_last_row;    /* time of the last series row */
     double t_wall0;       /* wall-clock start */
     double last_print;
     int progress;
@@ -275,6 +276,7 @@ static int run_sample(const sand_sim *sim, const sand_event *ev, void *ctx)
     if (s->observers & SAND_OBS_CONTACTS) r->row[c++] = (double)sand_sim_contact_count(sim);
     if (s->observers & SAND_OBS_FILLING) r->row[c++] = run_filling(r, sim);
     if (sand_csv_row(r->f[RUN_SERIES].fp, r->ncol, r->row)) return -1;
+    r->t_last_row = r->row[0];
     return 0;
 }
 
@@ -384,6 +386,7 @@ int sand_scene_run(const sand_scene *s, const char *dir, int progress)
     r.s = s;
     r.info = (sand_output_info){s->name, s->seed, s->source};
     r.progress = progress;
+    r.t_last_row = -1;
     size_t n = sand_sim_grain_count(sim);
     double (*x0)[3] = NULL, *rad = NULL, wall_x0[3] = {0, 0, 0}, wall_r = 0;
     const char *cols[64];
@@ -459,6 +462,11 @@ int sand_scene_run(const sand_scene *s, const char *dir, int progress)
     rc = sand_sim_run(sim, s->time.duration);
     if (progress) fprintf(stderr, "\r%*s\r", 100, "");
     if (rc) goto fail;
+    /* The series always ends with the final state. */
+    if (sand_sim_time(sim) > r.t_last_row && run_sample(sim, NULL, &r)) {
+        rc = sand_error(SAND_EIO, "%s: write failed", r.f[RUN_SERIES].path);
+        goto fail;
+    }
     if (s->observers & SAND_OBS_RESPONSE &&
         (rc = run_write_response(&r, (const double(*)[3])x0, rad, n, wall_x0, wall_r)))
         goto fail;

@@ -30,4 +30,5 @@ EXTRA_DIST += $(SCENE_TESTFILES)
 check_PROGRAMS += tests/test-scene tests/test-output
 tests_test_scene_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
 tests_test_output_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
-TESTS += tests/test-scene tests/test-output
+TESTS += tests/test-scene tests/test-output tests/test-cli.sh
+EXTRA_DIST += tests/test-cli.sh

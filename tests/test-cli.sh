@@ -1,0 +1,149 @@
+#!/bin/sh
+# test-cli.sh — the sand command: list, show (round trip), bad scene files
+# (file:line, exit status, no output), and short runs whose outputs numpy
+# and an XYZ parser read back.
+set -u
+: "${top_srcdir:=.}" "${top_builddir:=.}" "${PYTHON:=false}"
+SAND="$top_builddir/src/sand"
+DATA="$top_srcdir/tests/data"
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/sand-test-cli-XXXXXX") || exit 99
+trap 'rm -rf "$TMP"' EXIT
+n=0
+failed=0
+ok() { n=$((n + 1)); echo "ok $n - $1"; }
+not_ok() { n=$((n + 1)); failed=$((failed + 1)); echo "not ok $n - $1"; }
+check() { # check DESCRIPTION COMMAND...
+    d=$1; shift
+    if "$@"; then ok "$d"; else not_ok "$d"; fi
+}
+
+BUILTINS="pair-flat pair-equal vibration chain50 ice-chain100 cake-compress cake-sound-rbd ccp-sound"
+BAD="bad-syntax bad-unknown-key bad-type bad-range bad-missing-file"
+echo "1..$((4 + 8 + 5 * 3 + 2 + 5 + 8 + 2))"
+
+# --- version, help, list ------------------------------------------------
+"$SAND" --version >"$TMP/v" 2>&1
+check "--version prints 'sand VERSION'" grep -q '^sand [0-9][0-9.]*$' "$TMP/v"
+"$SAND" --help >"$TMP/h" 2>&1
+check "--help documents list, show, run, --set and --out" \
+    sh -c "grep -q 'sand list' '$TMP/h' && grep -q 'sand show' '$TMP/h' && grep -q -- '--set KEY=VALUE' '$TMP/h' && grep -q -- '--out DIR' '$TMP/h'"
+"$SAND" list >"$TMP/list" 2>&1
+missing=""
+for s in $BUILTINS; do grep -q "^$s  *[^ ]" "$TMP/list" || missing="$missing $s"; done
+check "sand list names every built-in scene with a description (missing:${missing:-none})" test -z "$missing"
+"$SAND" frobnicate >/dev/null 2>"$TMP/e"; rc=$?
+check "an unknown command: exit 2 and a message" sh -c "test $rc -eq 2 && grep -q 'unknown command' '$TMP/e'"
+
+# --- every built-in passes show and round-trips -------------------------
+for s in $BUILTINS; do
+    if "$SAND" show "$s" >"$TMP/$s.cfg" 2>"$TMP/e" &&
+        "$SAND" show "$TMP/$s.cfg" >"$TMP/$s.2.cfg" 2>>"$TMP/e" &&
+        cmp -s "$TMP/$s.cfg" "$TMP/$s.2.cfg"; then
+        ok "sand show $s, saved and shown again, is the same scene"
+    else
+        not_ok "sand show $s round trip: $(head -c 300 "$TMP/e")"
+    fi
+done
+
+# --- bad scene files: FILE:LINE, exit 2, nothing written ----------------
+for b in $BAD; do
+    f="$DATA/$b.cfg"
+    line=$(grep -n 'ERROR-HERE' "$f" | cut -d: -f1)
+    out="$TMP/out-$b"
+    "$SAND" run "$f" --out "$out" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+    check "$b: exit status 2 (got $rc)" test "$rc" -eq 2
+    check "$b: one line naming $f:$line ($(head -n 1 "$TMP/e"))" \
+        sh -c "test \$(wc -l <'$TMP/e') -eq 1 && grep -q '^$f:$line: ' '$TMP/e'"
+    check "$b: no output written" test ! -e "$out"
+done
+# A bad line in the grains file: found when the scene is built, still before any output.
+"$SAND" run "$DATA/bad-xyz-columns.cfg" --out "$TMP/out-xyz" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+check "bad grains file: exit 2 and its file:line ($(head -n 1 "$TMP/e"))" \
+    sh -c "test $rc -eq 2 && grep -q 'bad-columns.xyz:4: expected 5 columns' '$TMP/e'"
+check "bad grains file: no output written" test ! -e "$TMP/out-xyz"
+
+# --- other bad input ------------------------------------------------------
+"$SAND" run "$TMP/no-such.cfg" --out "$TMP/out-missing" >/dev/null 2>"$TMP/e"; rc=$?
+check "missing scene file: exit 2, named, nothing written" \
+    sh -c "test $rc -eq 2 && grep -q 'no-such.cfg: cannot open' '$TMP/e' && test ! -e '$TMP/out-missing'"
+"$SAND" run pair-equal --set time.duration=-1 --out "$TMP/out-set" >/dev/null 2>"$TMP/e"; rc=$?
+check "--set out of range: exit 2, names the field, nothing written" \
+    sh -c "test $rc -eq 2 && grep -q \"^--set: field 'time.duration'\" '$TMP/e' && test ! -e '$TMP/out-set'"
+"$SAND" run pair-equal --sett x=1 >/dev/null 2>"$TMP/e"; rc=$?
+check "unknown option: exit 2" sh -c "test $rc -eq 2 && grep -q \"unknown option '--sett'\" '$TMP/e'"
+"$SAND" run pair-equal --set time.duration=2e-8 --out /dev/null/x --quiet >/dev/null 2>"$TMP/e"; rc=$?
+check "unwritable output directory: exit 1 and a message" sh -c "test $rc -eq 1 && grep -q 'cannot create directory' '$TMP/e'"
+# A run that goes unstable stops with advice and leaves no file behind.
+"$SAND" run vibration --set time.dt=5e-9 --out "$TMP/out-unstable" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+check "unstable run: exit 1, says what to change, no file written" \
+    sh -c "test $rc -eq 1 && grep -q 'steps_per_period' '$TMP/e' && test -z \"\$(ls -A '$TMP/out-unstable' 2>/dev/null)\""
+
+# --- a short pair run produces the outputs -------------------------------
+out="$TMP/run"
+"$SAND" run pair-equal --set time.duration=4e-8 --set output.xyz_interval=1e-8 \
+    --set output.csv_interval=1e-9 --out "$out" --quiet >"$TMP/o" 2>"$TMP/e"; rc=$?
+check "sand run pair-equal (shortened by --set): exit 0 ($(head -c 200 "$TMP/e"))" test "$rc" -eq 0
+check "outputs: scene.cfg, series.csv, events.csv, frames.xyz" \
+    test -s "$out/scene.cfg" -a -s "$out/series.csv" -a -s "$out/events.csv" -a -s "$out/frames.xyz"
+check "no temporary left behind" test -z "$(ls -A "$out" | grep '^\.')"
+check "each CSV header names scene, seed, units and version" sh -c "
+    for f in '$out/series.csv' '$out/events.csv'; do
+        grep -q '^# scene: pair-equal\$' \$f && grep -q '^# seed: 1\$' \$f &&
+        grep -q '^# units: cgs' \$f && grep -q '^# sand [0-9]' \$f || exit 1
+    done"
+check "the grains touch: a 'made' event between grains 0 and 1" grep -q '^[0-9.e+-]*,made,0,1,' "$out/events.csv"
+check "the saved scene is the run's (duration 4e-8 s)" grep -q 'duration = 4e-8;' "$out/scene.cfg"
+if "$PYTHON" -c 'import numpy' 2>/dev/null; then
+    "$PYTHON" - "$out" >"$TMP/py" 2>&1 <<'EOF'
+import sys, numpy as np
+d = sys.argv[1]
+def rows(f):  # the documented recipe: drop the leading '# ' lines
+    return (l for l in open(f) if not l.startswith("#"))
+s = np.genfromtxt(rows(d + "/series.csv"), delimiter=",", names=True)
+assert s.shape[0] >= 40, s.shape
+assert s["time_s"][0] == 0 and abs(s["time_s"][-1] - 4e-8) < 1e-9, s["time_s"][-1]
+assert np.all(np.isfinite(s["E_total_erg"]))
+e = np.genfromtxt(rows(d + "/events.csv"), delimiter=",", names=True, dtype=None, encoding="ascii")
+assert "made" in np.atleast_1d(e["kind"]).tolist()
+# extended XYZ, parsed frame by frame
+lines = open(d + "/frames.xyz").read().splitlines()
+k, frames = 0, []
+while k < len(lines):
+    n = int(lines[k]); head = lines[k + 1]
+    assert head.startswith("Properties=id:I:1:radius:R:1:pos:R:3:velo:R:3:omega:R:3 "), head
+    t = float(head.split("Time=")[1].split()[0])
+    a = np.loadtxt(lines[k + 2:k + 2 + n], ndmin=2)
+    assert a.shape == (n, 11), a.shape
+    frames.append((t, a)); k += 2 + n
+assert len(frames) == 5, len(frames)
+assert [round(t / 1e-8) for t, a in frames] == [0, 1, 2, 3, 4]
+assert np.allclose(frames[0][1][:, 1], 0.6e-4)
+print("numpy read %d rows, %d events, %d frames" % (s.shape[0], np.atleast_1d(e).shape[0], len(frames)))
+EOF
+    rc=$?
+    check "numpy reads series.csv and events.csv; the XYZ frames parse ($(tail -n 1 "$TMP/py"))" test $rc -eq 0
+else
+    ok "# SKIP no Python with numpy"
+fi
+"$SAND" run "$DATA/good-file.cfg" --out "$TMP/run-file" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+check "a scene with grains from an XYZ file runs ($(head -c 200 "$TMP/e"))" \
+    sh -c "test $rc -eq 0 && grep -q '^# scene: good-file\$' '$TMP/run-file/series.csv' && grep -q '^# seed: 7\$' '$TMP/run-file/series.csv'"
+
+# --- scenes/ files: each one is the built-in of its name ----------------
+if test -d "$top_srcdir/scenes"; then
+    bad=""
+    for f in "$top_srcdir"/scenes/*.cfg; do
+        s=$(basename "$f" .cfg)
+        "$SAND" show "$f" >"$TMP/sf" 2>/dev/null && "$SAND" show "$s" >"$TMP/sb" 2>/dev/null &&
+            cmp -s "$TMP/sf" "$TMP/sb" || bad="$bad $s"
+    done
+    check "each scenes/NAME.cfg shows the same as the built-in NAME (differ:${bad:-none})" test -z "$bad"
+else
+    not_ok "scenes/ directory missing"
+fi
+"$SAND" show pair-equal --set geometry.speed=25 --set channels.asperity.on=true \
+    --set channels.asperity.h=1e-8 >"$TMP/mod.cfg" 2>"$TMP/e"
+check "--set values appear in the shown scene" \
+    sh -c "grep -q 'speed = 25.0;' '$TMP/mod.cfg' && grep -q 'h = 1e-8;' '$TMP/mod.cfg'"
+
+test "$failed" -eq 0
