@@ -1,0 +1,169 @@
+/* test-sim-energy.c — many-grain runs: a normal-only scene does no
+ * tangential work, an undamped aggregate closes its energy balance, the
+ * instability check fires with a useful message, bad input is refused,
+ * and the speed per grain-step of a ~1000-grain aggregate is measured. */
+#include "config.h"
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "sand.h"
+#include "tap.h"
+
+static sand_material silica;
+static const double r = 0.6e-4;
+
+/* A small deterministic generator (splitmix64) so the test is reproducible. */
+static uint64_t rng = 12345;
+static double uniform(void)
+{
+    uint64_t z = (rng += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return (double)((z ^ (z >> 31)) >> 11) / 9007199254740992.0;
+}
+
+/* A branchy aggregate built by hand: each grain is put at the JKR
+ * equilibrium distance 2 r - delta0 of a random earlier grain, in a random
+ * direction, and kept if it overlaps no other grain. */
+static size_t aggregate(double (*x)[3], size_t n, double d_eq)
+{
+    size_t m = 1;
+    x[0][0] = x[0][1] = x[0][2] = 0;
+    while (m < n) {
+        size_t k = (size_t)(uniform() * m);
+        double z = 2 * uniform() - 1, ph = 2 * M_PI * uniform(), s = sqrt(1 - z * z);
+        double y[3] = {x[k][0] + d_eq * s * cos(ph), x[k][1] + d_eq * s * sin(ph), x[k][2] + d_eq * z};
+        int ok = 1;
+        for (size_t j = 0; j < m && ok; j++) {
+            if (j == k) continue;
+            double a = y[0] - x[j][0], b = y[1] - x[j][1], c = y[2] - x[j][2];
+            if (a * a + b * b + c * c < 4 * r * r * 1.0001) ok = 0;
+        }
+        if (ok) { memcpy(x[m], y, sizeof y); m++; }
+    }
+    return m;
+}
+
+static sand_sim *aggregate_sim(size_t n, unsigned ch, double vscale, double spp)
+{
+    sand_pair p;
+    sand_pair_init(&p, &silica, r, r);
+    double (*x)[3] = malloc(n * sizeof *x);
+    rng = 12345;
+    aggregate(x, n, 2 * r - p.delta0);
+    sand_sim *s = sand_sim_alloc(&silica);
+    sand_sim_set_channels(s, ch);
+    if (spp > 0) sand_sim_set_steps_per_period(s, spp);
+    for (size_t i = 0; i < n; i++) {
+        double v[3], w[3];
+        for (int k = 0; k < 3; k++) {
+            v[k] = vscale * (2 * uniform() - 1);
+            w[k] = vscale / r * (2 * uniform() - 1);
+        }
+        sand_sim_add_grain(s, x[i], v, w, r);
+    }
+    free(x);
+    return s;
+}
+
+int main(void)
+{
+    tap_plan(12);
+    sand_material_preset("silica", &silica);
+    sand_pair p;
+    sand_pair_init(&p, &silica, r, r);
+    sand_counts cn;
+    sand_energy e;
+
+    /* 1-2: only the normal channel: no tangential spring is ever evaluated. */
+    sand_sim *s = aggregate_sim(100, SAND_CH_NORMAL, 0.1 * p.v_crit, 0);
+    int rc = sand_sim_run(s, 20 * p.period);
+    sand_sim_counts(s, &cn);
+    tap_ok(rc == 0 && cn.normal_evals > 0, "normal-only aggregate ran (%llu normal evaluations)",
+           (unsigned long long)cn.normal_evals);
+    tap_ok(cn.tangential_evals == 0 && cn.roll_slips + cn.slide_slips + cn.twist_slips == 0,
+           "normal-only scene: %llu tangential evaluations", (unsigned long long)cn.tangential_evals);
+    sand_sim_free(s);
+
+    /* 3-5: undamped aggregate, every conservative channel on, grains set
+     * moving at 0.3 v_crit (contacts vibrate, roll and slip, some break
+     * and re-form). The bookkeeping is exact for slips and breaks; what
+     * is left is Verlet's O(dt^2) energy fluctuation, ~ (omega dt)^2/8 of
+     * the vibration energy (measured here: 3.8e-6, 9.5e-7, 2.4e-7 of the
+     * scale at 1000, 2000, 4000 steps per period: second order).
+     * Tolerance 1e-6 of the energy scale at 4000 steps per period. */
+    s = aggregate_sim(40, SAND_CH_NORMAL | SAND_CH_TANGENTIAL, 0.3 * p.v_crit, 4000);
+    sand_sim_prepare(s);
+    sand_sim_energy(s, &e);
+    double E0 = e.total, worst = 0;
+    for (int k = 0; k < 40 && rc == 0; k++) {
+        rc = sand_sim_run(s, (k + 1) * 0.5 * p.period);
+        sand_sim_energy(s, &e);
+        double d = fabs(e.total - E0) / e.scale;
+        if (d > worst) worst = d;
+    }
+    sand_sim_counts(s, &cn);
+    tap_diag("aggregate of 40: %llu steps, %llu made, %llu broken, %llu roll / %llu slide / %llu twist slips, "
+             "dissipated %.3g of the scale", (unsigned long long)cn.steps, (unsigned long long)cn.made,
+             (unsigned long long)cn.broken, (unsigned long long)cn.roll_slips,
+             (unsigned long long)cn.slide_slips, (unsigned long long)cn.twist_slips,
+             e.dissipated / e.scale);
+    tap_ok(rc == 0, "undamped aggregate ran");
+    tap_ok(cn.roll_slips + cn.slide_slips + cn.twist_slips > 0, "the aggregate slipped (the inelastic bookkeeping is exercised)");
+    tap_ok(worst < 1e-6, "energy balance closes to %.2g of the scale (tolerance 1e-6)", worst);
+    sand_sim_free(s);
+
+    /* 6: the same at the default step: Verlet's fluctuation only, < 1e-2. */
+    s = aggregate_sim(40, SAND_CH_NORMAL | SAND_CH_TANGENTIAL, 0.3 * p.v_crit, 0);
+    sand_sim_prepare(s);
+    sand_sim_energy(s, &e);
+    E0 = e.total;
+    rc = sand_sim_run(s, 20 * p.period);
+    sand_sim_energy(s, &e);
+    tap_ok(rc == 0 && fabs(e.total - E0) / e.scale < 1e-2,
+           "default step: energy balance %.2g of the scale (Verlet, (omega dt)^2/8 = 2e-3)",
+           fabs(e.total - E0) / e.scale);
+    sand_sim_free(s);
+
+    /* 7-8: a time step beyond Verlet's stability (omega dt > 2): the run
+     * stops with SAND_EUNSTABLE and says what to change. */
+    s = aggregate_sim(40, SAND_CH_NORMAL, 0.3 * p.v_crit, 1.5);
+    rc = sand_sim_run(s, 200 * p.period);
+    tap_ok(rc == SAND_EUNSTABLE, "too large a step is caught (rc %d)", rc);
+    tap_ok(strstr(sand_errmsg(), "steps_per_period") != NULL, "the message says what to change: %s",
+           sand_errmsg());
+    sand_sim_free(s);
+
+    /* 9-10: bad input. */
+    s = sand_sim_alloc(&silica);
+    double x0[3] = {0, 0, 0};
+    long id = sand_sim_add_grain(s, x0, NULL, NULL, -1.0);
+    tap_ok(id < 0 && strstr(sand_errmsg(), "radius"), "negative radius refused: %s", sand_errmsg());
+    sand_sim_add_grain(s, x0, NULL, NULL, r);
+    sand_sim_step(s);
+    rc = sand_sim_set_steps_per_period(s, 100);
+    tap_ok(rc == SAND_EINVAL && strstr(sand_errmsg(), "frozen"), "settings after the first step refused: %s",
+           sand_errmsg());
+    sand_sim_free(s);
+
+    /* 11-12: speed, every channel on, ~1000 grains. */
+    s = aggregate_sim(1000, SAND_CH_ALL & ~SAND_CH_ASPERITY, 0.1 * p.v_crit, 0);
+    sand_sim_prepare(s);
+    size_t nc0 = sand_sim_contact_count(s);
+    clock_t c0 = clock();
+    int steps = 2000;
+    rc = 0;
+    for (int k = 0; k < steps && rc == 0; k++) rc = sand_sim_step(s);
+    double sec = (double)(clock() - c0) / CLOCKS_PER_SEC;
+    sand_sim_counts(s, &cn);
+    tap_ok(rc == 0 && nc0 >= 999, "1000-grain aggregate: %zu contacts at t = 0, %llu neighbour builds",
+           nc0, (unsigned long long)cn.neighbor_builds);
+    double ns = 1e9 * sec / (1000.0 * steps);
+    tap_diag("speed: %.1f ns per grain-step (1000 grains, %zu contacts, all channels, %d steps, %.2f s CPU)",
+             ns, sand_sim_contact_count(s), steps, sec);
+    tap_ok(ns < 5000, "speed measured: %.1f ns per grain-step", ns);
+    sand_sim_free(s);
+    return tap_done();
+}
