@@ -10,7 +10,8 @@ noinst_HEADERS += src/sim_internal.h
 SAND_BUILD_SRC = src/build.c src/build_rng.c src/build_pca.c src/build_rbd.c \
 	src/build_cylinder.c src/build_internal.h
 # Scenes and outputs.
-SAND_SCENE_SRC = src/scene.c src/scene_builtin.c src/scene_run.c src/output.c src/xyz.c
+SAND_SCENE_SRC = src/scene.c src/scene_print.c src/scene_builtin.c src/scene_run.c \
+	src/output.c src/xyz.c src/scene_internal.h
 
 src_libsand_a_SOURCES = $(SAND_FOUNDATION_SRC) $(SAND_SIM_SRC) \
 	$(SAND_BUILD_SRC) $(SAND_SCENE_SRC)
