@@ -362,14 +362,24 @@ static int run_write_response(scene_run *r, const double (*x0)[3], const double 
 {
     static const char *const cols[] = {"id", "x0_cm", "y0_cm", "z0_cm", "distance_cm", "t_response_s"};
     FILE *fp = r->f[RUN_RESPONSE].fp;
-    if (sand_csv_header(fp, &r->info, "first-response time of each grain (nan: none)", 6, cols))
+    const char *what = r->s->n_walls > 0
+                           ? "first-response time of each grain (nan: none); distance from wall 0's surface"
+                           : "first-response time of each grain (nan: none); distance from grain 0";
+    if (sand_csv_header(fp, &r->info, what, 6, cols))
         return SAND_EIO;
     const sand_scene_wall *W = &r->s->walls[0];
     int a = W->axis;
     double surface = wall_x0[a] - W->side * wall_r;
     for (size_t k = 0; k < n; k++) {
-        /* Distance of the grain's near surface from the wall's initial apex. */
-        double d = -W->side * (x0[k][a] - surface) - rad[k];
+        /* With walls: the distance of the grain's near surface from the
+         * first wall's initial apex; without: from grain 0's centre. */
+        double d;
+        if (r->s->n_walls > 0) {
+            d = -W->side * (x0[k][a] - surface) - rad[k];
+        } else {
+            double dx = x0[k][0] - x0[0][0], dy = x0[k][1] - x0[0][1], dz = x0[k][2] - x0[0][2];
+            d = sqrt(dx * dx + dy * dy + dz * dz);
+        }
         double v[6] = {(double)k, x0[k][0], x0[k][1], x0[k][2], d, r->t_resp[k]};
         if (sand_csv_row(fp, 6, v)) return SAND_EIO;
     }
