@@ -19,7 +19,7 @@ check() { # check DESCRIPTION COMMAND...
 
 BUILTINS="pair-flat pair-equal vibration chain50 ice-chain100 cake-compress cake-sound-rbd ccp-sound"
 BAD="bad-syntax bad-unknown-key bad-type bad-range bad-missing-file"
-echo "1..$((4 + 8 + 5 * 3 + 2 + 5 + 8 + 2))"
+echo "1..$((4 + 8 + 5 * 3 + 2 + 5 + 8 + 2 + 2))"
 
 # --- version, help, list ------------------------------------------------
 "$SAND" --version >"$TMP/v" 2>&1
@@ -128,6 +128,19 @@ fi
 "$SAND" run "$DATA/good-file.cfg" --out "$TMP/run-file" --quiet >/dev/null 2>"$TMP/e"; rc=$?
 check "a scene with grains from an XYZ file runs ($(head -c 200 "$TMP/e"))" \
     sh -c "test $rc -eq 0 && grep -q '^# scene: good-file\$' '$TMP/run-file/series.csv' && grep -q '^# seed: 7\$' '$TMP/run-file/series.csv'"
+
+# --- observers: wall forces, filling factor, response times -------------
+"$SAND" run cake-compress --set time.duration=1e-8 --out "$TMP/cake" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+check "cake-compress (shortened): series has wall forces, contacts, filling factor ($(head -c 200 "$TMP/e"))" \
+    sh -c "test $rc -eq 0 && grep -q '^time_s,.*,E_total_erg,F_wall0_dyn,F_wall1_dyn,contacts,filling_factor\$' '$TMP/cake/series.csv' && test -s '$TMP/cake/frames.xyz'"
+"$SAND" run chain50 --set time.duration=1.2e-7 --set 'observers=["energies","response"]' \
+    --set output.response_speed=0.1 --out "$TMP/chain" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+# A pulse started at grain 0 reaches the grains in the order of their distance.
+check "chain50 response.csv: 50 grains, every one reached, in order of distance" \
+    sh -c "test $rc -eq 0 && grep -v '^#' '$TMP/chain/response.csv' | awk -F, '
+        NR == 1 { next }
+        { n++; if (\$6 == \"nan\" || \$6 + 0 < last) bad = 1; last = \$6 + 0 }
+        END { exit !(n == 50 && !bad) }'"
 
 # --- scenes/ files: each one is the built-in of its name ----------------
 if test -d "$top_srcdir/scenes"; then
