@@ -275,6 +275,33 @@ static inline double rel_normal_velocity(const sand_sim *sim, size_t i, size_t j
     return (vj[0] - vi[0]) * n[0] + (vj[1] - vi[1]) * n[1] + (vj[2] - vi[2]) * n[2];
 }
 
+/* The contact radius on the stable JKR branch, warm-started from the
+ * contact's previous y = sqrt(a/a0): Newton on PD08 eq. 15 written as
+ * g(y) = y^4 - 2y/3 - delta R/a0^2 = 0, convex and increasing for
+ * y > 6^(-1/3), converges in two or three steps from the last step's
+ * root. Near pull-off (g' small) or from a cold start, the foundation's
+ * sand_jkr_radius, which is built to be robust there. */
+static double jkr_radius_warm(const sand_pair *p, double delta, double *y_io)
+{
+    double y = *y_io, w = delta * p->R / (p->a0 * p->a0);
+    if (y > 0) {
+        for (int it = 0; it < 8; it++) {
+            double y3 = y * y * y, dg = 4.0 * y3 - 2.0 / 3.0;
+            if (dg < 0.5) break;                  /* near pull-off: fall back */
+            double step = (y3 * y - 2.0 / 3.0 * y - w) / dg;
+            y -= step;
+            if (fabs(step) <= 1e-15 * y) {
+                *y_io = y;
+                return p->a0 * y * y;
+            }
+        }
+    }
+    double a;
+    if (sand_jkr_radius(p, delta, &a)) a = sand_jkr_radius_break(p);
+    *y_io = sqrt(a / p->a0);
+    return a;
+}
+
 /* Normal force, damping and tangential springs of contact c at overlap
  * delta (normal n, distance L); accumulates forces and energies. */
 static int contact_force(sand_sim *sim, sim_contact *c, double delta, double L)
@@ -287,9 +314,8 @@ static int contact_force(sand_sim *sim, sim_contact *c, double delta, double L)
     double F = 0.0, Fd = 0.0;
     q->delta = delta;
     if (ch & SAND_CH_NORMAL) {
-        double a;
         /* Stable JKR branch a(delta) (PD08 eq. 15 inverted), F(a) eq. 13. */
-        if (sand_jkr_radius(&pc->p, delta, &a)) a = sand_jkr_radius_break(&pc->p);
+        double a = jkr_radius_warm(&pc->p, delta, &c->y);
         q->a = a;
         F = sand_jkr_force(&pc->p, a);
         c->V = sand_jkr_potential(&pc->p, a) - pc->U_touch; /* V = U(a) - U(a_touch) */

@@ -23,6 +23,7 @@ typedef struct sim_contact {
     const sim_pairc *pc;
     long nb;          /* index of its neighbour-list entry */
     double V;         /* normal contact energy V(a) = U(a) - U(a_touch) */
+    double y;         /* sqrt(a/a0) at the last evaluation (0: none yet) */
     double Fn_prev;   /* JKR normal force at the last evaluation [dyn] */
     double Fd;        /* damping force at the last evaluation [dyn] */
     double delta_prev;/* overlap at the previous step */

@@ -18,7 +18,7 @@
 
 int main(void)
 {
-    tap_plan(4);
+    tap_plan(5);
     sand_material m;
     sand_material_preset("silica", &m);
     double r = 0.6e-4;
@@ -60,6 +60,16 @@ int main(void)
              c_end / 100);
     /* Tolerance 3 % (issue 4; PD08's own simulation-vs-theory spread). */
     tap_close(c, c_inf, 0.03, "chain front speed vs (2 r - delta0) sqrt(k_n/m) (PD08 eq. 28)");
+    /* The simulator's warm-started a(delta) equals the foundation's
+     * inversion (tested there to 1e-12 on the whole branch). */
+    double worst = 0;
+    for (size_t k = 0; k < sand_sim_contact_count(s); k++) {
+        const sand_contact *q = sand_sim_contact(s, k);
+        double a;
+        sand_jkr_radius(&p, q->delta, &a);
+        worst = fmax(worst, fabs(q->a / a - 1));
+    }
+    tap_ok(worst < 1e-12, "contact radii equal sand_jkr_radius(delta) to %.2g", worst);
     sand_counts cnt;
     sand_sim_counts(s, &cnt);
     tap_ok(cnt.broken == 0 && cnt.made == 0, "no contact made or broken by a 0.5 delta0 pulse");
