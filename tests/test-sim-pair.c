@@ -197,7 +197,7 @@ int main(void)
     tap_close(Tsim, vib.period, 1.5e-3, "vibration period vs reference");
 
     /* 9: damped decay, 95 % in 100 periods (PD08 sect. 2.4). The reference
-     * gives the fraction left at its 100th turning point. Tolerance 3 %
+     * gives the fraction left at its 100th turning point. Tolerance 5e-3
      * of that fraction: Verlet's energy fluctuation (omega dt)^2/8 = 2e-3
      * relative, and the damping force evaluated at the half-step velocity. */
     cfg.damp_c = sand_pair_damping(&p, 0.95, 100);
