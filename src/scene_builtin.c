@@ -77,9 +77,10 @@ static const char cake_sound_rbd[] =
     "first-response time of each grain (PD08 fig. soundspeed a)\";\n"
     "seed = 1;\n"
     "material = \"silica\";\n"
-    "geometry = { kind = \"rbd\"; n = 1000; radius = 0.6e-4; side = 12e-4; substrate = false; };\n"
+    "geometry = { kind = \"rbd\"; n = 600; radius = 0.6e-4; side = 12e-4; substrate = false; };\n"
     "walls = ( { radius = 1e-2; at = \"-z\"; gap = 0.0; speed = 100.0; } );\n"
-    "time = { duration = 3e-7; };\n"
+    /* the cake is ~33 um high; the response front moves at ~25 m/s */
+    "time = { duration = 2e-6; };\n"
     "observers = [ \"energies\", \"wall_force\", \"contacts\", \"response\" ];\n"
     "output = { csv_interval = 1e-9; };\n";
 
