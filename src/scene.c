@@ -344,7 +344,8 @@ static int parse_geometry(const scene_ctx *c, const config_setting_t *root, sand
                              "a surface gap in (-min(r1, r2)/2, 10] cm (< 0: overlap)", &G->gap)))
             return rc;
         if (G->gap == 0)
-            return bad(c, g, "gap", "expected a gap != 0 (0 is the contact threshold itself)");
+            return bad(c, config_setting_get_member(g, "gap"), NULL,
+                       "expected a gap != 0 (0 is the contact threshold itself)");
         break;
     case SAND_GEOM_CHAIN:
         G->displacement = 0.5; /* PD08 sect. 3.2.2: "about 0.5 delta0" */
@@ -639,7 +640,10 @@ static int set_value(config_t *tmp, const char *value)
     size_t len = strlen(value);
     char *text = malloc(2 * len + 16);
     if (!text) return -1;
-    snprintf(text, 2 * len + 16, "v = %s;", value);
+    /* libconfig reads integers beyond 32 bits only with the suffix L. */
+    size_t digits = strspn(value + (value[0] == '-' || value[0] == '+'), "0123456789");
+    int wide = digits > 9 && digits == len - (value[0] == '-' || value[0] == '+');
+    snprintf(text, 2 * len + 16, "v = %s%s;", value, wide ? "L" : "");
     int ok = config_read_string(tmp, text);
     if (!ok) {
         char *q = text + sprintf(text, "v = \"");

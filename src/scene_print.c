@@ -83,7 +83,8 @@ int sand_scene_print(const sand_scene *s, FILE *fp)
     put_string(fp, s->name);
     fprintf(fp, ";\ndescription = ");
     put_string(fp, s->description);
-    fprintf(fp, ";\nseed = %" PRIu64 "%s;\n\n", s->seed, s->seed > INT32_MAX ? "L" : "");
+    fprintf(fp, ";\nseed = %" PRIu64 "%s;%*s# integers beyond 2147483647 need the suffix L\n\n", s->seed,
+            s->seed > INT32_MAX ? "L" : "", s->seed > 9999999 ? 1 : 16, "");
 
     const sand_material *m = &s->mat;
     fprintf(fp, "material = {\n");

@@ -152,6 +152,14 @@ static void test_overrides(void)
     rc = sand_scene_open(&s, "pair-equal", bad_form, 1);
     tap_ok(rc != SAND_OK && strstr(sand_errmsg(), "expected key=value"), "--set without '=': %s",
            sand_errmsg());
+    /* libconfig needs 5000000000L; --set adds the L, the printer writes it. */
+    const char *big[] = {"seed=5000000000"};
+    rc = sand_scene_open(&s, "pair-equal", big, 1);
+    char *text = rc == SAND_OK ? print_scene(&s) : NULL;
+    sand_scene t;
+    int back = text && sand_scene_parse(&t, text, "printed", NULL, 0) == SAND_OK && t.seed == 5000000000ull;
+    tap_ok(rc == SAND_OK && s.seed == 5000000000ull && back, "a 64-bit seed survives --set and the printer");
+    free(text);
     /* A kind change keeps the other kind's keys, which are then unknown. */
     const char *kind[] = {"geometry.kind=chain"};
     rc = sand_scene_open(&s, "pair-equal", kind, 1);
@@ -231,7 +239,7 @@ int main(void)
 {
     const char *top = getenv("top_srcdir");
     snprintf(srcdir, sizeof srcdir, "%s", top ? top : ".");
-    tap_plan(4 + 9 + 7 + 10 + 1);
+    tap_plan(4 + 9 + 8 + 10 + 1);
     test_builtins_round_trip();
     test_values_and_defaults();
     test_overrides();
