@@ -560,6 +560,8 @@ typedef struct sand_scene {
         double csv_interval;     /* [s] between time-series rows; 0: every step */
         double xyz_interval;     /* [s] between XYZ frames; 0: no frames */
         int events;              /* write the event log */
+        unsigned event_kinds;    /* which: bits 1u << SAND_EV_* (slips can come
+                                    every step from every slipping contact) */
         double response_speed;   /* [cm/s]: a grain responds when its speed first
                                     exceeds this (observer "response") */
     } output;

@@ -224,6 +224,7 @@ const char *const sand_scene_integrator_names[] = {"verlet", "euler", NULL};
 const char *const sand_scene_wall_at_names[] = {"-x", "+x", "-y", "+y", "-z", "+z", NULL};
 const char *const sand_scene_observer_names[] = {"energies", "wall_force", "contacts",
                                                  "filling_factor", "response", NULL};
+const char *const sand_scene_event_names[] = {"made", "broken", "roll", "slide", "twist", "asperity", NULL};
 #define kind_names sand_scene_kind_names
 #define integrator_names sand_scene_integrator_names
 #define wall_at_names sand_scene_wall_at_names
@@ -529,9 +530,32 @@ static int parse_observers(const scene_ctx *c, const config_setting_t *root, san
     return SAND_OK;
 }
 
+/* An array of event kind names, as a mask. */
+static int get_event_kinds(const scene_ctx *c, const config_setting_t *g, unsigned *mask)
+{
+    const config_setting_t *a = config_setting_get_member(g, "event_kinds");
+    if (!a) return SAND_OK;
+    if (!config_setting_is_array(a) && !config_setting_is_list(a))
+        return bad(c, a, NULL, "expected an array [ \"made\", \"broken\", ... ]");
+    *mask = 0;
+    for (int k = 0; k < config_setting_length(a); k++) {
+        const config_setting_t *e = config_setting_get_elem(a, (unsigned)k);
+        int v = -1;
+        if (config_setting_type(e) == CONFIG_TYPE_STRING)
+            for (int q = 0; sand_scene_event_names[q]; q++)
+                if (strcmp(sand_scene_event_names[q], config_setting_get_string(e)) == 0) v = q;
+        if (v < 0)
+            return bad(c, e, NULL, "expected one of \"made\", \"broken\", \"roll\", \"slide\", "
+                                   "\"twist\", \"asperity\"");
+        *mask |= 1u << v;
+    }
+    return SAND_OK;
+}
+
 static int parse_output(const scene_ctx *c, const config_setting_t *root, sand_scene *sc)
 {
-    static const char *const keys[] = {"csv_interval", "xyz_interval", "events", "response_speed", NULL};
+    static const char *const keys[] = {"csv_interval", "xyz_interval", "events", "event_kinds",
+                                       "response_speed", NULL};
     const config_setting_t *g;
     int rc;
     sc->output.csv_interval = sc->time.duration / 1000; /* default: 1000 rows */
@@ -546,6 +570,7 @@ static int parse_output(const scene_ctx *c, const config_setting_t *root, sand_s
         (rc = get_double(c, g, "xyz_interval", 0, 0, 1, INFINITY, 0,
                          "an interval >= 0 s between frames (0: no frames)", &sc->output.xyz_interval)) ||
         (rc = get_bool(c, g, "events", &sc->output.events)) ||
+        (rc = get_event_kinds(c, g, &sc->output.event_kinds)) ||
         (rc = get_double(c, g, "response_speed", 0, 0, 0, INFINITY, 0,
                          "a response speed > 0 cm/s", &sc->output.response_speed)))
         return rc;
@@ -571,6 +596,7 @@ static void scene_defaults(sand_scene *sc)
     sc->time.integrator = SAND_INT_VERLET;
     sc->observers = SAND_OBS_ENERGIES;
     sc->output.events = 1;
+    sc->output.event_kinds = SAND_EV_MASK_ALL & ~(1u << SAND_EV_SAMPLE);
 }
 
 static int scene_from_config(const scene_ctx *c, config_t *cfg, sand_scene *sc)

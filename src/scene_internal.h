@@ -8,5 +8,6 @@ extern const char *const sand_scene_kind_names[];       /* sand_geometry_kind */
 extern const char *const sand_scene_integrator_names[]; /* sand_integrator */
 extern const char *const sand_scene_wall_at_names[];    /* 2 axis + (side > 0) */
 extern const char *const sand_scene_observer_names[];   /* bit k of SAND_OBS_* */
+extern const char *const sand_scene_event_names[];      /* sand_event_kind */
 
 #endif

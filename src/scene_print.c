@@ -194,7 +194,14 @@ int sand_scene_print(const sand_scene *s, FILE *fp)
     fprintf(fp, "output = {\n");
     put_num(fp, I, "csv_interval", s->output.csv_interval, "[s] between rows, 0: every step");
     put_num(fp, I, "xyz_interval", s->output.xyz_interval, "[s] between frames, 0: none");
-    fprintf(fp, "%sevents = %s;\n", I, yes(s->output.events));
+    fprintf(fp, "%sevents = %s;\n%sevent_kinds = [", I, yes(s->output.events), I);
+    first = 1;
+    for (int q = 0; sand_scene_event_names[q]; q++)
+        if (s->output.event_kinds & (1u << q)) {
+            fprintf(fp, "%s\"%s\"", first ? " " : ", ", sand_scene_event_names[q]);
+            first = 0;
+        }
+    fprintf(fp, " ];\n");
     if (s->output.response_speed > 0)
         put_num(fp, I, "response_speed", s->output.response_speed, "[cm/s] first response threshold");
     fprintf(fp, "};\n");

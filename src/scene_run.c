@@ -2,6 +2,7 @@
  * walls, channels), run, and written out (series, events, frames). */
 #include "config.h"
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -350,6 +351,17 @@ static int run_progress(const sand_sim *sim, const sand_event *ev, void *ctx)
     return 0;
 }
 
+/* SIGINT, SIGTERM, SIGHUP stop the run at the next step, so that the
+ * temporaries are removed rather than left behind. */
+static volatile sig_atomic_t run_signal;
+static void run_on_signal(int sig) { run_signal = sig; }
+
+static int run_check_signal(const sand_sim *sim, const sand_event *ev, void *ctx)
+{
+    (void)sim, (void)ev, (void)ctx;
+    return run_signal ? -1 : 0;
+}
+
 static void run_abort(scene_run *r)
 {
     for (int k = 0; k < RUN_NFILES; k++) sand_file_abort(&r->f[k]);
@@ -386,7 +398,23 @@ static int run_write_response(scene_run *r, const double (*x0)[3], const double 
     return SAND_OK;
 }
 
+static int scene_run_files(const sand_scene *s, const char *dir, int progress);
+
 int sand_scene_run(const sand_scene *s, const char *dir, int progress)
+{
+    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+    struct sigaction sa, old[3];
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = run_on_signal;
+    sigemptyset(&sa.sa_mask);
+    run_signal = 0;
+    for (int k = 0; k < 3; k++) sigaction(sigs[k], &sa, &old[k]);
+    int rc = scene_run_files(s, dir, progress);
+    for (int k = 0; k < 3; k++) sigaction(sigs[k], &old[k], NULL);
+    return rc;
+}
+
+static int scene_run_files(const sand_scene *s, const char *dir, int progress)
 {
     sand_sim *sim;
     int rc = sand_scene_build(s, &sim);
@@ -435,7 +463,7 @@ int sand_scene_run(const sand_scene *s, const char *dir, int progress)
     if (s->output.events) {
         if ((rc = sand_file_open(&r.f[RUN_EVENTS], dir, "events.csv")) ||
             (rc = sand_events_header(r.f[RUN_EVENTS].fp, &r.info)) ||
-            (rc = sand_sim_add_observer(sim, SAND_EV_MASK_ALL & ~(1u << SAND_EV_SAMPLE), run_event, &r)))
+            (rc = sand_sim_add_observer(sim, s->output.event_kinds & ~(1u << SAND_EV_SAMPLE), run_event, &r)))
             goto fail;
     }
     if (s->output.xyz_interval > 0) {
@@ -469,8 +497,12 @@ int sand_scene_run(const sand_scene *s, const char *dir, int progress)
         if ((rc = sand_sim_add_sampler(sim, s->time.duration / 1000, run_progress, &r))) goto fail;
     }
 
+    if ((rc = sand_sim_add_sampler(sim, 0, run_check_signal, NULL))) goto fail;
     rc = sand_sim_run(sim, s->time.duration);
     if (progress) fprintf(stderr, "\r%*s\r", 100, "");
+    if (run_signal)
+        rc = sand_error(SAND_EIO, "interrupted by signal %d at t = %g s; no output written", (int)run_signal,
+                        sand_sim_time(sim));
     if (rc) goto fail;
     /* The series always ends with the final state. */
     if (sand_sim_time(sim) > r.t_last_row && run_sample(sim, NULL, &r)) {

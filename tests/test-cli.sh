@@ -19,7 +19,7 @@ check() { # check DESCRIPTION COMMAND...
 
 BUILTINS="pair-flat pair-equal vibration chain50 ice-chain100 cake-compress cake-sound-rbd ccp-sound"
 BAD="bad-syntax bad-unknown-key bad-type bad-range bad-missing-file"
-echo "1..$((4 + 8 + 5 * 3 + 2 + 5 + 8 + 2 + 2))"
+echo "1..$((4 + 8 + 5 * 3 + 2 + 5 + 8 + 2 + 2 + 1))"
 
 # --- version, help, list ------------------------------------------------
 "$SAND" --version >"$TMP/v" 2>&1
@@ -141,6 +141,15 @@ check "chain50 response.csv: 50 grains, every one reached, in order of distance"
         NR == 1 { next }
         { n++; if (\$6 == \"nan\" || \$6 + 0 < last) bad = 1; last = \$6 + 0 }
         END { exit !(n == 50 && !bad) }'"
+
+# A run stopped by SIGTERM removes its temporaries.
+"$SAND" run cake-compress --out "$TMP/killed" --quiet >/dev/null 2>"$TMP/e" &
+pid=$!
+sleep 1
+kill -TERM $pid 2>/dev/null
+wait $pid; rc=$?
+check "SIGTERM: exit 1, 'interrupted', no file left ($(head -c 120 "$TMP/e"))" \
+    sh -c "test $rc -eq 1 && grep -q 'interrupted by signal 15' '$TMP/e' && test -z \"\$(ls -A '$TMP/killed' 2>/dev/null)\""
 
 # --- scenes/ files: each one is the built-in of its name ----------------
 if test -d "$top_srcdir/scenes"; then
