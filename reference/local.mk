@@ -8,3 +8,25 @@ SANDREF_LIBS = reference/libsandref.a src/libsand.a $(SUNDIALS_LIBS) $(GSL_LIBS)
 bin_PROGRAMS += sand-ref
 sand_ref_SOURCES = reference/main.c
 sand_ref_LDADD = $(SANDREF_LIBS)
+
+# Tests (TAP).
+check_PROGRAMS += tests/test-ref-curve tests/test-ref-energy tests/test-ref-events \
+	tests/test-ref-vcrit tests/test-ref-period tests/test-ref-asperity
+tests_test_ref_curve_LDADD = $(SANDREF_LIBS)
+tests_test_ref_energy_LDADD = $(SANDREF_LIBS)
+tests_test_ref_events_LDADD = $(SANDREF_LIBS)
+tests_test_ref_vcrit_LDADD = $(SANDREF_LIBS)
+tests_test_ref_period_LDADD = $(SANDREF_LIBS)
+tests_test_ref_asperity_LDADD = $(SANDREF_LIBS)
+TESTS += tests/test-ref-curve tests/test-ref-energy tests/test-ref-events \
+	tests/test-ref-vcrit tests/test-ref-period tests/test-ref-asperity \
+	tests/test-ref-cli.sh
+EXTRA_DIST += tests/test-ref-cli.sh
+noinst_HEADERS += tests/test-ref-indep.h
+
+# Benchmark: collisions per second (make bench).
+EXTRA_PROGRAMS += reference/bench-ref
+BENCH += reference/bench-ref
+reference_bench_ref_SOURCES = reference/bench-ref.c
+reference_bench_ref_LDADD = $(SANDREF_LIBS)
+CLEANFILES += reference/bench-ref
