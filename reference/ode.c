@@ -201,8 +201,8 @@ void ref_ode_stats(ref_ode *o, long *nsteps, long *nrhs)
 {
     long a = 0, b = 0;
     if (o->cvode) {
-        CVodeGetNumSteps(o->cvode, &a);
-        CVodeGetNumRhsEvals(o->cvode, &b);
+        if (CVodeGetNumSteps(o->cvode, &a) != CV_SUCCESS) a = 0;
+        if (CVodeGetNumRhsEvals(o->cvode, &b) != CV_SUCCESS) b = 0;
     }
     *nsteps = o->nsteps_done + a;
     *nrhs = o->nrhs_done + b;

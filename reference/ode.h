@@ -15,8 +15,11 @@
  * CVODE's error control shortens the steps in the small region where the
  * higher derivatives grow, and F(delta) comes from the reference's own
  * inversion (curve.c), well conditioned in the signed variable w there.
- * The measured accuracy of the pull-off time and energy is in
- * tests/test-ref-events.c.
+ * Measured (tests/test-ref-events.c, rtol 1e-10): the contact time touch ->
+ * pull-off agrees with a quadrature of d delta/|v| to ~1e-9 relative, also
+ * at 1.01 v_crit where the pull-off speed is small; the energy left at
+ * pull-off equals E_hyst to 1e-15 and the rebound speed carries only the
+ * global energy drift (~5e-8 per collision at rtol 1e-10).
  *
  * Method: CVODE Adams-Moulton (variable order up to 12). The motion is a
  * non-stiff oscillation on one time scale, where Adams takes long steps at

@@ -32,7 +32,8 @@ typedef struct sandref_config {
                          scales (overlap: delta_c or the amplitude; speed:
                          the impact speed or amplitude * omega; energy: the
                          initial energy); 0 = equal to rtol */
-    double t_max;     /* time limit [s]; 0 = automatic (see sandref.c) */
+    double t_max;     /* time limit [s]; 0 = automatic: 3 gap/v + 1000 periods
+                         for a collision, 10 (N + 1) periods for a vibration */
     double gap;       /* initial gap before touch [cm]; 0 = automatic (delta0) */
 } sandref_config;
 
@@ -106,7 +107,9 @@ typedef struct sandref_vcrit_result {
 } sandref_vcrit_result;
 
 /* Bisect until (v_bounce - v_stick) <= vtol * v_bounce (vtol in [1e-12, 0.1];
- * default 1e-6). */
+ * the CLI's default 1e-6); v_crit, the midpoint, is then within vtol/2 of
+ * the threshold, plus the integration error (energy drift ~ 10 rtol per
+ * step, ~1e-8 relative per collision at rtol 1e-10, i.e. ~5e-9 in v). */
 int sandref_vcrit(const sandref_config *cfg, double vtol, sandref_vcrit_result *res);
 
 /* ------------------------------------------------------------------ */
