@@ -94,9 +94,14 @@ int main(void)
            100 * (vad / va - 1));
     tap_diag("calibrated h_asp = %.4g cm (%.3g %% area for 1 nm hemispheres)", h,
              100 * sand_asperity_area_fraction(h, 1e-7));
-    sand_pair pf2 = pair_of(0.6e-4, SAND_FLAT);
-    double vfd = ref_vcrit(&pf2, sand_pair_damping(&pf2, 0.95, 100), 0);
-    tap_ok(isfinite(vfd), "pure JKR on a flat: damping raises v_crit by %.3f %%",
-           100 * (vfd / (sqrt(2.0 * indep_E_hyst(&qf) / pf.mu)) - 1));
+    /* The same first-order check for the grain on a flat (pure JKR). */
+    double cf = sand_pair_damping(&pf, 0.95, 100);
+    double Ehf = indep_E_hyst(&qf), vcf = sqrt(2.0 * Ehf / pf.mu);
+    indep_x_max(&qf, Ehf);
+    double If = cf * (indep_path(&qf, qf.x_touch, 1) + indep_path(&qf, qf.x_break, 1));
+    double vfd = ref_vcrit(&pf, cf, 0);
+    tap_close(vfd, sqrt(vcf * vcf + 2.0 * If / pf.mu), 0.5 * (If / Ehf) * (If / Ehf),
+              "flat: damped v_crit vs first-order perturbation (tol (I/E)^2/2)");
+    tap_diag("pure JKR, 0.6 um on a flat: damping raises v_crit by %.3f %%", 100 * (vfd / vcf - 1));
     return tap_done();
 }
