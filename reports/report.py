@@ -50,18 +50,37 @@ def fig_vcrit(res, data, outdir):
 
 
 def fig_vibration(res, outdir):
+    """PD08 fig. 2: top, the total over 100 periods; bottom, the exchange
+    between kinetic and potential energy over the first three periods.
+    Energies in units of the initial vibration energy."""
     rows = read(os.path.join(res, "vibration.csv"))
-    fig, axs = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
-    for ax, d in zip(axs, ["undamped", "damped"]):
-        for model, ls in [("reference", "-"), ("simulator", ":")]:
+    fig, axs = plt.subplots(2, 2, figsize=(11, 6.5), sharey="row")
+    styles = {"reference": ("-", 1.6), "simulator": (":", 1.4)}
+    for col, d in enumerate(["undamped", "damped"]):
+        for model, (ls, lw) in styles.items():
             sel = [x for x in rows if x["damping"] == d and x["model"] == model]
-            t = [num(x["t_periods"]) for x in sel]
-            for key, lab in [("E_tot_erg", "total"), ("E_kin_erg", "kinetic"), ("E_pot_erg", "potential")]:
-                ax.plot(t, [num(x[key]) for x in sel], ls, lw=0.8, label="%s %s" % (model, lab))
-        ax.set_title("%s (a)" % d if d == "undamped" else "%s: 95 %% in 100 periods (b)" % d)
-        ax.set_xlabel("time [small-amplitude periods]")
-    axs[0].set_ylabel("vibration energy above equilibrium [erg]")
-    axs[1].legend(fontsize=7)
+            if not sel:
+                continue
+            t = np.array([num(x["t_periods"]) for x in sel])
+            e0 = num(sel[0]["E_tot_erg"])
+            tot = np.array([num(x["E_tot_erg"]) for x in sel]) / e0
+            axs[0, col].plot(t, tot, ls, lw=lw, label="%s total" % model)
+            zoom = t <= 3.0
+            for key, lab in [("E_kin_erg", "kinetic"), ("E_pot_erg", "potential")]:
+                y = np.array([num(x[key]) for x in sel]) / e0
+                axs[1, col].plot(t[zoom], y[zoom], ls, lw=lw, label="%s %s" % (model, lab))
+            axs[1, col].plot(t[zoom], tot[zoom], ls, lw=lw, color="k", alpha=0.5)
+        axs[0, col].set_title("undamped (a)" if d == "undamped" else "damped: 95 % in 100 periods (b)")
+        axs[0, col].set_xlabel("time [small-amplitude periods]")
+        axs[1, col].set_xlabel("time [small-amplitude periods] (first three)")
+        for ax in axs[:, col]:
+            ax.grid(True, alpha=0.3)
+    axs[0, 1].axhline(0.05, color="gray", lw=0.8, ls="--", label="5 % left")
+    axs[0, 0].set_ylabel("total energy / initial")
+    axs[1, 0].set_ylabel("energy / initial")
+    axs[0, 1].legend(fontsize=7)
+    axs[1, 1].legend(fontsize=7, ncol=2)
+    fig.tight_layout()
     return png(fig, outdir, "vibration")
 
 
