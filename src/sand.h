@@ -326,6 +326,18 @@ int sand_sim_set_integrator(sand_sim *sim, sand_integrator integ);
 int sand_sim_set_steps_per_period(sand_sim *sim, double steps_per_period);
 /* An explicit time step [s] (> 0) overrides steps_per_period; 0 = automatic. */
 int sand_sim_set_dt(sand_sim *sim, double dt);
+/* Resolution floors: sand_sim_prepare refuses (SAND_EINVAL) a time step
+ * coarser than shortest period / floor, whether it comes from
+ * steps_per_period or from an explicit dt. Chosen from the measured error
+ * of the pair stick/bounce threshold (0.6 um silica; table in sim.c):
+ * velocity Verlet is within 1 % (issue 4's pair tolerance) from 20 steps
+ * per period (0.81 %), symplectic Euler (first order) from 250 (0.82 %;
+ * 1.03 % at 200). */
+#define SAND_STEPS_PER_PERIOD_MIN_VERLET 20.0
+#define SAND_STEPS_PER_PERIOD_MIN_EULER 250.0
+/* allow = 1: accept any resolution >= 1 step per period (work-precision
+ * studies, which measure the error themselves); 0 (default): the floors. */
+int sand_sim_set_allow_coarse(sand_sim *sim, int allow);
 /* Instability: the run stops with SAND_EUNSTABLE when total energy grows
  * by more than tol * scale above its start (default 0.1: Verlet's own
  * error at 10 steps per period is ~8e-2 after a collision), checked every
@@ -554,6 +566,8 @@ typedef struct sand_scene {
         double dt;               /* [s]; > 0 overrides steps_per_period */
         double duration;         /* [s] */
         sand_integrator integrator;
+        int allow_coarse;        /* accept a step below the integrator's floor
+                                    (sand_sim_set_allow_coarse) */
     } time;
     unsigned observers;          /* SAND_OBS_* */
     struct {

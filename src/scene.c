@@ -492,7 +492,8 @@ static int parse_channels(const scene_ctx *c, const config_setting_t *root, sand
 
 static int parse_time(const scene_ctx *c, const config_setting_t *root, sand_scene *sc)
 {
-    static const char *const keys[] = {"steps_per_period", "dt", "duration", "integrator", NULL};
+    static const char *const keys[] = {"steps_per_period", "dt", "duration", "integrator",
+                                       "allow_coarse", NULL};
     const config_setting_t *g;
     int rc, integ = SAND_INT_VERLET;
     if ((rc = get_group(c, root, "time", 1, &g)) || (rc = check_keys(c, g, keys, "in time")) ||
@@ -501,7 +502,8 @@ static int parse_time(const scene_ctx *c, const config_setting_t *root, sand_sce
         (rc = get_double(c, g, "dt", 0, 0, 1, 1.0, 1, "a time step >= 0 s (0: from steps_per_period)",
                          &sc->time.dt)) ||
         (rc = get_double(c, g, "duration", 1, 0, 0, 1e6, 1, "a duration > 0 s", &sc->time.duration)) ||
-        (rc = get_enum(c, g, "integrator", 0, integrator_names, &integ)))
+        (rc = get_enum(c, g, "integrator", 0, integrator_names, &integ)) ||
+        (rc = get_bool(c, g, "allow_coarse", &sc->time.allow_coarse)))
         return rc;
     sc->time.integrator = (sand_integrator)integ;
     return SAND_OK;

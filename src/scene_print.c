@@ -180,7 +180,9 @@ int sand_scene_print(const sand_scene *s, FILE *fp)
     put_num(fp, I, "steps_per_period", s->time.steps_per_period, "shortest contact period / dt");
     put_num(fp, I, "dt", s->time.dt, "[s], > 0 overrides steps_per_period");
     put_num(fp, I, "duration", s->time.duration, "[s]");
-    fprintf(fp, "%sintegrator = \"%s\";\n};\n\n", I, integrator_names[s->time.integrator]);
+    fprintf(fp, "%sintegrator = \"%s\";\n", I, integrator_names[s->time.integrator]);
+    int w = fprintf(fp, "%sallow_coarse = %s;", I, yes(s->time.allow_coarse));
+    fprintf(fp, "%*s# accept a step below the integrator's floor\n};\n\n", w < 32 ? 32 - w : 1, "");
 
     fprintf(fp, "observers = [");
     int first = 1;

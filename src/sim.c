@@ -207,6 +207,14 @@ int sand_sim_set_dt(sand_sim *s, double dt)
     return SAND_OK;
 }
 
+int sand_sim_set_allow_coarse(sand_sim *s, int allow)
+{
+    int rc = not_prepared(s, "sand_sim_set_allow_coarse");
+    if (rc) return rc;
+    s->allow_coarse = allow != 0;
+    return SAND_OK;
+}
+
 int sand_sim_set_energy_check(sand_sim *s, double tol, uint64_t every)
 {
     if (!(tol > 0)) return sand_error(SAND_EINVAL, "energy check tolerance must be > 0 (got %g)", tol);
@@ -239,6 +247,82 @@ int sand_sim_add_sampler(sand_sim *s, double interval, sand_observer_fn fn, void
     s->obs[s->nobs++] = (sim_observer){1u << SAND_EV_SAMPLE, fn, ctx,
                                        interval > 0 ? interval : -1.0, s->t};
     return SAND_OK;
+}
+
+/* Measured error of the stick/bounce threshold of two 0.6 um silica
+ * grains (normal channel, touch at 0.37 delta_c into the gap) against the
+ * energy balance sqrt(2 E_hyst/mu), by bisection to 1e-5, per steps per
+ * period; a grain on a wall gives the same numbers (the error depends on
+ * the resolution only). NAN: no speed sticks (the integrator breaks the
+ * contact). Verlet is second order, Euler first; the floors
+ * SAND_STEPS_PER_PERIOD_MIN_* (sand.h) are the coarsest resolutions
+ * within 1 % (issue 4's pair tolerance). */
+typedef struct spp_error { double spp, err; } spp_error;
+static const spp_error err_verlet[] = {
+    {3, NAN}, {4, NAN}, {5, -0.230}, {6, -0.151}, {8, -0.0709}, {10, -0.0416},
+    {12, -0.0259}, {15, -0.0158}, {20, -0.00813}, {30, -0.00396}, {50, -0.00137},
+    {100, -0.00032}, {0, 0}};
+static const spp_error err_euler[] = {
+    {10, -0.219}, {20, -0.105}, {50, -0.0412}, {100, -0.0206}, {150, -0.0137},
+    {200, -0.0103}, {250, -0.00822}, {300, -0.00684}, {400, -0.00513}, {0, 0}};
+
+/* The measured threshold error at spp, log-log interpolated between the
+ * table's rows (*exact: spp is a row); NAN where no pair sticks, or
+ * beyond the table's coarse end. */
+static double spp_measured_error(const spp_error *t, double spp, int *exact)
+{
+    *exact = 0;
+    if (spp < t[0].spp) return NAN;
+    for (size_t k = 0; t[k].spp > 0; k++) {
+        if (spp == t[k].spp) { *exact = 1; return t[k].err; }
+        if (t[k + 1].spp > spp) {
+            if (isnan(t[k].err) || isnan(t[k + 1].err)) return NAN;
+            double f = log(spp / t[k].spp) / log(t[k + 1].spp / t[k].spp);
+            return -exp((1 - f) * log(-t[k].err) + f * log(-t[k + 1].err));
+        }
+    }
+    return NAN;
+}
+
+/* Refuse a time step coarser than the integrator's floor unless the
+ * caller allowed it (sand_sim_set_allow_coarse). */
+static int resolution_check(const sand_sim *s)
+{
+    int euler = s->integ == SAND_INT_EULER;
+    double floor_spp = euler ? SAND_STEPS_PER_PERIOD_MIN_EULER : SAND_STEPS_PER_PERIOD_MIN_VERLET;
+    double spp = s->steps_per_period;
+    if (s->allow_coarse || spp >= floor_spp * (1 - 1e-12)) return SAND_OK;
+    const spp_error *t = euler ? err_euler : err_verlet;
+    int exact;
+    double err = spp_measured_error(t, spp, &exact), err_floor = spp_measured_error(t, floor_spp, &exact);
+    char at[96];
+    if (isnan(err)) {
+        /* coarser than the finest row that still sticks */
+        size_t k = 0;
+        while (t[k + 1].spp > 0 && isnan(t[k].err)) k++;
+        char none[48] = "";
+        if (k > 0) snprintf(none, sizeof none, "; no pair sticks at all at %g", t[k - 1].spp);
+        snprintf(at, sizeof at, "off by more than %.2g %% below %g steps per period%s",
+                 100 * fabs(t[k].err), t[k].spp, none);
+    } else
+        snprintf(at, sizeof at, "off by %.3g %% at %.4g steps per period",
+                 100 * fabs(err), spp);
+    const char *name = euler ? "symplectic Euler" : "velocity Verlet";
+    char what[128], fix[96];
+    if (s->dt_set > 0) {
+        snprintf(what, sizeof what, "dt = %.4g s (%.4g steps per shortest contact period %.4g s)",
+                 s->dt, spp, s->min_period);
+        snprintf(fix, sizeof fix, "lower dt to <= %.4g s (or set dt = 0: automatic)",
+                 s->min_period / floor_spp);
+    } else {
+        snprintf(what, sizeof what, "steps_per_period = %.4g", spp);
+        snprintf(fix, sizeof fix, "raise steps_per_period to >= %g", floor_spp);
+    }
+    return sand_error(SAND_EINVAL,
+                      "%s is below the %s floor of %g steps_per_period: a pair's stick/bounce "
+                      "threshold is %s (measured; %.3g %% at %g); %s, or, for a work-precision "
+                      "study, allow it (sand_sim_set_allow_coarse; scene: time.allow_coarse)",
+                      what, name, floor_spp, at, 100 * fabs(err_floor), floor_spp, fix);
 }
 
 /* The pair table and time step. */
@@ -288,7 +372,7 @@ static int pairs_prepare(sand_sim *s)
     if (!(s->dt > 0 && isfinite(s->dt)))
         return sand_error(SAND_EINVAL, "no time step: add grains, or set dt");
     if (s->dt_set > 0) s->steps_per_period = Tmin / s->dt;
-    return SAND_OK;
+    return resolution_check(s);
 }
 
 int sim_forces(sand_sim *s)

@@ -76,6 +76,7 @@ struct sand_sim {
     sand_integrator integ;
     double steps_per_period;
     double dt_set;
+    int allow_coarse;    /* accept steps coarser than the integrator's floor */
     double energy_tol;
     uint64_t check_every;
     /* state */

@@ -19,7 +19,7 @@ check() { # check DESCRIPTION COMMAND...
 
 BUILTINS="pair-flat pair-equal vibration chain50 ice-chain100 cake-compress cake-sound-rbd ccp-sound"
 BAD="bad-syntax bad-unknown-key bad-type bad-range bad-missing-file"
-echo "1..$((4 + 8 + 5 * 3 + 2 + 5 + 8 + 2 + 2 + 1))"
+echo "1..$((4 + 8 + 5 * 3 + 2 + 5 + 8 + 2 + 2 + 1 + 1))"
 
 # --- version, help, list ------------------------------------------------
 "$SAND" --version >"$TMP/v" 2>&1
@@ -73,8 +73,12 @@ check "--set out of range: exit 2, names the field, nothing written" \
 check "unknown option: exit 2" sh -c "test $rc -eq 2 && grep -q \"unknown option '--sett'\" '$TMP/e'"
 "$SAND" run pair-equal --set time.duration=2e-8 --out /dev/null/x --quiet >/dev/null 2>"$TMP/e"; rc=$?
 check "unwritable output directory: exit 1 and a message" sh -c "test $rc -eq 1 && grep -q 'cannot create directory' '$TMP/e'"
-# A run that goes unstable stops with advice and leaves no file behind.
-"$SAND" run vibration --set time.dt=5e-9 --out "$TMP/out-unstable" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+# A step below the integrator's floor is refused before anything is written.
+"$SAND" run vibration --set time.dt=5e-9 --out "$TMP/out-coarse" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+check "coarse step refused: exit 2, names the floor and time.allow_coarse, nothing written" \
+    sh -c "test $rc -eq 2 && grep -q 'below the velocity Verlet floor of 20 steps_per_period' '$TMP/e' && grep -q 'time.allow_coarse' '$TMP/e' && test -z \"\$(ls -A '$TMP/out-coarse' 2>/dev/null)\""
+# A run that goes unstable (the floor waived) stops with advice and leaves no file behind.
+"$SAND" run vibration --set time.dt=5e-9 --set time.allow_coarse=true --out "$TMP/out-unstable" --quiet >/dev/null 2>"$TMP/e"; rc=$?
 check "unstable run: exit 1, says what to change, no file written" \
     sh -c "test $rc -eq 1 && grep -q 'steps_per_period' '$TMP/e' && test -z \"\$(ls -A '$TMP/out-unstable' 2>/dev/null)\""
 

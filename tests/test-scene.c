@@ -235,15 +235,51 @@ static void test_file_geometry(void)
            "good-file.cfg: file geometry resolved next to the scene (%s)", rc ? sand_errmsg() : s.geometry.path);
 }
 
+/* time.allow_coarse: off by default, so a step below the integrator's
+ * floor (velocity Verlet: 20 steps per period, sand.h) is refused when
+ * the simulation is prepared; on, it is accepted as asked. */
+static void test_allow_coarse(void)
+{
+    sand_scene s;
+    sand_sim *sim = NULL;
+    const char *coarse[] = {"time.steps_per_period=10"};
+    int rc = sand_scene_open(&s, "pair-equal", coarse, 1);
+    int built = rc == SAND_OK && sand_scene_build(&s, &sim) == SAND_OK;
+    rc = built ? sand_sim_prepare(sim) : -1;
+    tap_ok(built && !s.time.allow_coarse && rc == SAND_EINVAL &&
+               strstr(sand_errmsg(), "steps_per_period") && strstr(sand_errmsg(), "time.allow_coarse"),
+           "10 steps per period without time.allow_coarse: refused at prepare: %s", sand_errmsg());
+    sand_sim_free(sim);
+    sim = NULL;
+    const char *allowed[] = {"time.steps_per_period=10", "time.allow_coarse=true"};
+    rc = sand_scene_open(&s, "pair-equal", allowed, 2);
+    built = rc == SAND_OK && sand_scene_build(&s, &sim) == SAND_OK;
+    rc = built ? sand_sim_prepare(sim) : -1;
+    tap_ok(built && s.time.allow_coarse && rc == SAND_OK && sand_sim_steps_per_period(sim) == 10,
+           "with time.allow_coarse = true: accepted at 10 steps per period (%s)", rc ? sand_errmsg() : "ok");
+    sand_sim_free(sim);
+    char *text = built ? print_scene(&s) : NULL;
+    sand_scene t;
+    tap_ok(text && strstr(text, "allow_coarse = true;") &&
+               sand_scene_parse(&t, text, "printed", NULL, 0) == SAND_OK && t.time.allow_coarse,
+           "the printer writes time.allow_coarse and it reads back");
+    free(text);
+    const char *bad[] = {"time.allow_coarse=1"};
+    rc = sand_scene_open(&s, "pair-equal", bad, 1);
+    tap_ok(rc != SAND_OK && strstr(sand_errmsg(), "field 'time.allow_coarse': expected true or false"),
+           "time.allow_coarse must be a boolean: %s", sand_errmsg());
+}
+
 int main(void)
 {
     const char *top = getenv("top_srcdir");
     snprintf(srcdir, sizeof srcdir, "%s", top ? top : ".");
-    tap_plan(4 + 9 + 8 + 10 + 1);
+    tap_plan(4 + 9 + 8 + 10 + 1 + 4);
     test_builtins_round_trip();
     test_values_and_defaults();
     test_overrides();
     test_bad_files();
     test_file_geometry();
+    test_allow_coarse();
     return tap_done();
 }

@@ -63,8 +63,8 @@ int main(void)
     /* The simulator's warm-started a(delta) equals the foundation's
      * inversion (tested there to 1e-12 on the whole branch). */
     double worst = 0;
-    for (size_t k = 0; k < sand_sim_contact_count(s); k++) {
-        const sand_contact *q = sand_sim_contact(s, k);
+    for (size_t q_k = 0; q_k < sand_sim_contact_count(s); q_k++) {
+        const sand_contact *q = sand_sim_contact(s, q_k);
         double a;
         sand_jkr_radius(&p, q->delta, &a);
         worst = fmax(worst, fabs(q->a / a - 1));

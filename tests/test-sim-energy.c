@@ -127,9 +127,11 @@ int main(void)
            fabs(e.total - E0) / e.scale);
     sand_sim_free(s);
 
-    /* 7-8: a time step beyond Verlet's stability (omega dt > 2): the run
+    /* 7-8: a time step beyond Verlet's stability (omega dt > 2), the
+     * resolution floor waived (test-sim-dt checks the refusal): the run
      * stops with SAND_EUNSTABLE and says what to change. */
     s = aggregate_sim(40, SAND_CH_NORMAL, 0.3 * p.v_crit, 1.5);
+    sand_sim_set_allow_coarse(s, 1);
     rc = sand_sim_run(s, 200 * p.period);
     tap_ok(rc == SAND_EUNSTABLE, "too large a step is caught (rc %d)", rc);
     tap_ok(strstr(sand_errmsg(), "steps_per_period") != NULL, "the message says what to change: %s",

@@ -241,6 +241,7 @@ int main(void)
                 sand_sim_set_channels(s, SAND_CH_NORMAL);
                 sand_sim_set_integrator(s, SAND_INT_EULER);
                 sand_sim_set_steps_per_period(s, spp);
+                sand_sim_set_allow_coarse(s, 1);          /* below Euler's floor of 250: a convergence study */
                 sand_sim_set_energy_check(s, 1.0, 1000); /* first-order energy error is expected */
                 counter c = {0, 0, 0};
                 sand_sim_add_observer(s, SAND_EV_MASK_ALL, count_events, &c);

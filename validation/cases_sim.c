@@ -50,6 +50,9 @@ int val_chain_run_thr(const char *mat, double r, size_t n, double disp,
     }
     if (!rc) rc = sand_sim_set_channels(s, SAND_CH_NORMAL);
     if (!rc && spp > 0) rc = sand_sim_set_steps_per_period(s, spp);
+    /* An explicit spp comes from the work-precision study (cases_wp.c),
+     * which measures the error itself: the resolution floor is waived. */
+    if (!rc && spp > 0) rc = sand_sim_set_allow_coarse(s, 1);
     if (!rc) rc = sand_sim_set_integrator(s, integ);
     if (!rc) rc = sand_sim_prepare(s);
     if (rc) goto done;

@@ -35,6 +35,7 @@ static double wp_value(int study, const sand_pair *p, sand_integrator integ, dou
     val_simopt_init(&o);
     o.integ = integ;
     o.spp = spp;
+    o.allow_coarse = 1;   /* the study measures the error of every step, floors or not */
     double t0 = val_cpu_now(), x = NAN;
     if (study == WP_VCRIT) {
         x = val_sim_vcrit(p, &o, p->v_crit, 1e-7, NULL);
@@ -100,7 +101,7 @@ static int case_wp(val_ctx *c, val_row *r)
              "order between the two finest steps within 2 +- 1 (event handling at touch/break may lower it); "
              "the full table is workprecision.csv");
     val_note(r, "observed order between the two finest time steps: v_crit %.3g, restitution at 2 v_crit %.3g "
-             "(empty values in workprecision.csv: the run stopped, e.g. Euler collisions)", order_rest, order_e);
+             "(an empty value in workprecision.csv: that run stopped with a message)", order_rest, order_e);
     if (!(order_rest > 1.0)) { r->status = VAL_FAIL; val_note(r, "Verlet converges slower than first order"); }
     return 0;
 }
@@ -111,7 +112,7 @@ static void ex_judge(val_ctx *c, const char *id, const char *what, double param,
                      double expected, double got, double tol, int rc, const char *msg)
 {
     const char *out;
-    if (rc) out = (rc == SAND_EUNSTABLE) ? "stopped" : "refused";
+    if (rc) { out = (rc == SAND_EUNSTABLE) ? "stopped" : "refused"; got = NAN; }
     else out = (fabs(got - expected) <= tol * fabs(expected) || (expected == 0 && fabs(got) <= tol)) ? "right" : "WRONG";
     val_ex_row(c, id, what, param, unit, expected, got, tol, out, rc ? msg : "");
 }
@@ -151,7 +152,9 @@ static int case_extremes(val_ctx *c, val_row *r)
         ex_judge(c, "mass-ratio", "v_crit of 0.6 um on a free big grain, simulator vs reference", ratios[i], "1",
                  vr / 100, vs / 100, 0.01, isfinite(vs) ? 0 : SAND_EINVAL, sand_errmsg());
     }
-    /* time steps towards instability: undamped pair, period over 200 periods */
+    /* time steps towards instability: undamped pair, period over 200 periods.
+     * Below the integrator's floor (20 for Verlet) the simulator refuses
+     * the step; the row records its message. */
     sand_pair pp;
     silica(&pp, 0.6 * UM, 0.6 * UM);
     static const double spps[] = {20, 10, 6, 4, 3, 2, 1};

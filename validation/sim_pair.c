@@ -31,6 +31,12 @@ static sand_sim *make_sim(const sand_pair *p, const val_simopt *o, char *msg, si
     if (!rc) rc = sand_sim_set_integrator(s, o->integ);
     if (!rc && o->spp > 0) rc = sand_sim_set_steps_per_period(s, o->spp);
     if (!rc && o->dt > 0) rc = sand_sim_set_dt(s, o->dt);
+    /* A work-precision run measures its own error: the floor is waived and
+     * the energy check relaxed to growth by its whole scale (Euler gains
+     * 0.4 of it in one collision at 10 steps per period; a blow-up still
+     * stops the run). */
+    if (!rc && o->allow_coarse) rc = sand_sim_set_allow_coarse(s, 1);
+    if (!rc && o->allow_coarse) rc = sand_sim_set_energy_check(s, 1.0, 1000);
     if (rc) {
         snprintf(msg, nmsg, "%s", sand_errmsg());
         sand_sim_free(s);

@@ -20,6 +20,8 @@ typedef struct val_simopt {
     int damping;           /* the default rule, 95 % in 100 periods */
     double spp;            /* steps per period; 0: the default */
     double dt;             /* explicit time step [s]; 0: from spp */
+    int allow_coarse;      /* waive the integrator's resolution floor
+                              (work-precision studies only) */
     sand_integrator integ;
 } val_simopt;
 void val_simopt_init(val_simopt *o);
@@ -30,7 +32,7 @@ typedef struct val_simcoll {
     double cpu;            /* seconds */
     uint64_t steps;
     int rc;                /* SAND_OK, or the run's error (message kept) */
-    char msg[256];
+    char msg[512];
 } val_simcoll;
 
 /* Head-on collision of grain r1 with r2 (SAND_FLAT: a fixed flat wall) at
@@ -46,7 +48,7 @@ typedef void (*val_sim_sample_fn)(void *ctx, double t, double E_kin, double E_po
 typedef struct val_simvib {
     double period, fraction_left, cpu;
     int n_periods, rc;
-    char msg[256];
+    char msg[512];
 } val_simvib;
 int val_sim_vibrate(const sand_pair *p, const val_simopt *o, double A,
                     int n_periods, val_sim_sample_fn fn, void *ctx,
