@@ -55,7 +55,9 @@ int sim_event_push(sand_sim *sim, sand_event_kind kind, size_t i, size_t j,
     if (!(sim->ev_mask & (1u << kind))) return SAND_OK;
     int rc = grow((void **)&sim->ev, &sim->capev, sim->nev + 1, sizeof *sim->ev);
     if (rc) return rc;
-    sim->ev[sim->nev++] = (sand_event){kind, sim->t, sim->step, i, j, j_is_wall, energy};
+    /* events name the grains by the indices the user knows */
+    sim->ev[sim->nev++] = (sand_event){kind, sim->t, sim->step, sim->id[i],
+                                       j_is_wall ? j : sim->id[j], j_is_wall, energy};
     return SAND_OK;
 }
 
@@ -159,7 +161,7 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
         double lost = slip_loss(sim, p->k_roll, q->xi, pre, xi);
         sim->e.diss_roll += lost;
         sim->counts.roll_slips++;
-        rc = sim_event_push(sim, SAND_EV_ROLL, q->i, q->j, q->j_is_wall, lost);
+        rc = sim_event_push(sim, SAND_EV_ROLL, c->i, c->j, q->j_is_wall, lost);
         if (rc) return rc;
     }
     if ((ch & SAND_CH_SLIDE) && dot3(zeta, zeta) > p->xi_slide * p->xi_slide) {
@@ -180,7 +182,7 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
         double lost = slip_loss(sim, p->k_slide, q->zeta, pre, zeta);
         sim->e.diss_slide += lost;
         sim->counts.slide_slips++;
-        rc = sim_event_push(sim, SAND_EV_SLIDE, q->i, q->j, q->j_is_wall, lost);
+        rc = sim_event_push(sim, SAND_EV_SLIDE, c->i, c->j, q->j_is_wall, lost);
         if (rc) return rc;
     }
     if ((ch & SAND_CH_TWIST) && fabs(q->phi) > p->phi_twist) {
@@ -193,7 +195,7 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
         double lost = slip_loss(sim, p->k_twist, o, b, a);
         sim->e.diss_twist += lost;
         sim->counts.twist_slips++;
-        rc = sim_event_push(sim, SAND_EV_TWIST, q->i, q->j, q->j_is_wall, lost);
+        rc = sim_event_push(sim, SAND_EV_TWIST, c->i, c->j, q->j_is_wall, lost);
         if (rc) return rc;
     }
     c->phi_prev = q->phi;
@@ -239,16 +241,17 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
 }
 
 /* Apply a force pair to the grains / wall. */
-static inline void apply(sand_sim *sim, const sand_contact *q, const double fi[3],
+static inline void apply(sand_sim *sim, const sim_contact *c, const double fi[3],
                          const double ti[3], const double fj[3], const double tj[3])
 {
-    sand_grain *gi = &sim->g[q->i];
+    const sand_contact *q = &c->pub;
+    sand_grain *gi = &sim->g[c->i];
     for (int k = 0; k < 3; k++) { gi->f[k] += fi[k]; gi->t[k] += ti[k]; }
     if (q->j_is_wall) {
-        sand_wall *w = &sim->w[q->j];
+        sand_wall *w = &sim->w[c->j];
         for (int k = 0; k < 3; k++) { w->f[k] += fj[k]; w->t[k] += tj[k]; }
     } else {
-        sand_grain *gj = &sim->g[q->j];
+        sand_grain *gj = &sim->g[c->j];
         for (int k = 0; k < 3; k++) { gj->f[k] += fj[k]; gj->t[k] += tj[k]; }
     }
 }
@@ -309,7 +312,7 @@ static int contact_force(sand_sim *sim, sim_contact *c, double delta, double L)
     sand_contact *q = &c->pub;
     const sim_pairc *pc = c->pc;
     unsigned ch = sim->channels;
-    double ri = sim->g[q->i].r, rj = q->j_is_wall ? sim->w[q->j].r : sim->g[q->j].r;
+    double ri = sim->g[c->i].r, rj = q->j_is_wall ? sim->w[c->j].r : sim->g[c->j].r;
     double fi[3] = {0, 0, 0}, ti[3] = {0, 0, 0}, fj[3] = {0, 0, 0}, tj[3] = {0, 0, 0};
     double F = 0.0, Fd = 0.0;
     q->delta = delta;
@@ -324,7 +327,7 @@ static int contact_force(sand_sim *sim, sim_contact *c, double delta, double L)
     }
     if (ch & SAND_CH_DAMPING) {
         /* PD08 eq. 11: F = -c v_z along the normal: resists d delta/dt = -u. */
-        double u = rel_normal_velocity(sim, q->i, q->j, q->j_is_wall, q->n);
+        double u = rel_normal_velocity(sim, c->i, c->j, q->j_is_wall, q->n);
         Fd = -pc->c_damp * u;
     }
     q->F_n = F;
@@ -341,7 +344,7 @@ static int contact_force(sand_sim *sim, sim_contact *c, double delta, double L)
         sim->pot_s += c->Us;
         sim->pot_t += c->Ut_w;
     }
-    apply(sim, q, fi, ti, fj, tj);
+    apply(sim, c, fi, ti, fj, tj);
     c->Fn_prev = F;
     c->delta_prev = delta;
     c->Ut = c->Ur + c->Us + c->Ut_w;
@@ -379,18 +382,28 @@ static sim_contact *contact_new(sand_sim *sim, size_t i, size_t j, int wall, lon
     size_t k = sim->nc++;
     sim_contact *c = &sim->c[k];
     memset(c, 0, sizeof *c);
+    /* Orient the contact from the lower to the higher user index (the
+     * internal order is spatial, cells.c): the same i, j and normal as
+     * without the reordering. */
+    double s = 1.0;
+    if (!wall && sim->id[i] > sim->id[j]) {
+        size_t t = i; i = j; j = t;
+        s = -1.0;
+    }
     c->pc = pair_of(sim, i, j, wall);
     c->nb = nb;
-    c->pub.i = i;
-    c->pub.j = j;
+    c->i = i;
+    c->j = j;
+    c->pub.i = sim->id[i];
+    c->pub.j = wall ? j : sim->id[j];
     c->pub.j_is_wall = wall;
     c->pub.t_made = sim->t;
     c->pub.delta = delta;
     c->delta_prev = delta;
     for (int d = 0; d < 3; d++) {
-        c->pub.n[d] = n[d];
-        c->pub.n1[d] = n[d];     /* pointers unstretched: xi = zeta = 0 */
-        c->pub.n2[d] = -n[d];
+        c->pub.n[d] = s * n[d];
+        c->pub.n1[d] = s * n[d];     /* pointers unstretched: xi = zeta = 0 */
+        c->pub.n2[d] = -s * n[d];
     }
     if (wall) sim->wnb_c[nb] = (long)k;
     else sim->nb_c[nb] = (long)k;
@@ -420,7 +433,7 @@ static int contact_form(sand_sim *sim, size_t i, size_t j, int wall, long nb,
     int rc = contact_force(sim, c, delta, L);
     if (rc) return rc;
     sim->counts.made++;
-    rc = sim_event_push(sim, SAND_EV_MADE, i, j, wall, 0.0);
+    rc = sim_event_push(sim, SAND_EV_MADE, c->i, c->j, wall, 0.0);
     if (rc) return rc;
 
     double w0, w1;
@@ -428,8 +441,8 @@ static int contact_form(sand_sim *sim, size_t i, size_t j, int wall, long nb,
     /* The damping force acted over the second part of the step only. */
     sim->e.diss_damping += w1 * c->Fd * (delta - delta_prev);
     sim_fix f = {0};
-    f.i = i; f.j = j; f.j_is_wall = wall;
-    memcpy(f.n, n, sizeof f.n);
+    f.i = c->i; f.j = c->j; f.j_is_wall = wall;
+    memcpy(f.n, c->pub.n, sizeof f.n);
     f.mu = c->pc->mu;
     f.pc = c->pc;
     f.sign = -1.0;
@@ -462,11 +475,11 @@ static int contact_break(sand_sim *sim, size_t k, double delta)
     double lost = c->pc->E_hyst * ((sim->channels & SAND_CH_NORMAL) ? 1.0 : 0.0) + c->Ut;
     sim->e.diss_break += lost;
     sim->counts.broken++;
-    int rc = sim_event_push(sim, SAND_EV_BROKEN, q->i, q->j, q->j_is_wall, lost);
+    int rc = sim_event_push(sim, SAND_EV_BROKEN, c->i, c->j, q->j_is_wall, lost);
     if (rc) return rc;
     if (sim->channels & SAND_CH_NORMAL) {
         sim_fix f = {0};
-        f.i = q->i; f.j = q->j; f.j_is_wall = q->j_is_wall;
+        f.i = c->i; f.j = c->j; f.j_is_wall = q->j_is_wall;
         memcpy(f.n, q->n, sizeof f.n);
         f.mu = c->pc->mu;
         f.pc = c->pc;
@@ -499,7 +512,7 @@ int sim_contacts_update(sand_sim *sim)
         sim_contact *c = &sim->c[k];
         sand_contact *q = &c->pub;
         double L, n[3];
-        double delta = pair_geometry(sim, q->i, q->j, q->j_is_wall, n, &L);
+        double delta = pair_geometry(sim, c->i, c->j, q->j_is_wall, n, &L);
         if (delta < -c->pc->p.delta_c) {
             if (damp) {
                 /* The damping force acted over the first part of the step. */

@@ -42,9 +42,10 @@ static void drift(sand_sim *sim, double dt)
          * The twisting angle integrates the relative spin about the normal. */
         static const double zero[3] = {0, 0, 0};
         for (size_t k = 0; k < sim->nc; k++) {
-            sand_contact *q = &sim->c[k].pub;
-            const double *wi = sim->g[q->i].w;
-            const double *wj = q->j_is_wall ? zero : sim->g[q->j].w;
+            sim_contact *c = &sim->c[k];
+            sand_contact *q = &c->pub;
+            const double *wi = sim->g[c->i].w;
+            const double *wj = q->j_is_wall ? zero : sim->g[c->j].w;
             sim_rotate(q->n1, wi, dt);
             if (!q->j_is_wall) sim_rotate(q->n2, wj, dt);
             q->phi += dt * ((wi[0] - wj[0]) * q->n[0] + (wi[1] - wj[1]) * q->n[1] +

@@ -42,7 +42,8 @@ sand_sim *sand_sim_alloc(const sand_material *m)
 void sand_sim_free(sand_sim *s)
 {
     if (!s) return;
-    free(s->g); free(s->load); free(s->w);
+    free(s->g); free(s->id); free(s->slot); free(s->load); free(s->w);
+    free(s->sort_key); free(s->sort_g);
     free(s->pgg); free(s->pgw);
     free(s->c);
     free(s->nb_start); free(s->nb_j); free(s->nb_c);
@@ -82,7 +83,19 @@ long sand_sim_add_grain(sand_sim *s, const double x[3], const double v[3],
         type = s->ntypes++;
         s->type_r[type] = r;
     }
+    size_t cap0 = s->cap;
     if (grow((void **)&s->g, &s->cap, s->n + 1, sizeof *s->g)) return -SAND_ENOMEM;
+    if (s->cap != cap0) {
+        /* the index maps follow the grains' capacity */
+        size_t *a = realloc(s->id, s->cap * sizeof *a);
+        if (a) s->id = a;
+        size_t *b = a ? realloc(s->slot, s->cap * sizeof *b) : NULL;
+        if (b) s->slot = b;
+        if (!a || !b) return -sand_error(SAND_ENOMEM, "out of memory (grain index)");
+    }
+    /* Until the first neighbour build sorts them, internal = user order. */
+    s->id[s->n] = s->n;
+    s->slot[s->n] = s->n;
     sand_grain *g = &s->g[s->n];
     memset(g, 0, sizeof *g);
     for (int k = 0; k < 3; k++) {
@@ -541,7 +554,7 @@ double sand_sim_steps_per_period(const sand_sim *s) { return s->steps_per_period
 sand_integrator sand_sim_integrator(const sand_sim *s) { return s->integ; }
 const sand_material *sand_sim_material(const sand_sim *s) { return &s->mat; }
 size_t sand_sim_grain_count(const sand_sim *s) { return s->n; }
-const sand_grain *sand_sim_grain(const sand_sim *s, size_t i) { return i < s->n ? &s->g[i] : NULL; }
+const sand_grain *sand_sim_grain(const sand_sim *s, size_t i) { return i < s->n ? &s->g[s->slot[i]] : NULL; }
 size_t sand_sim_wall_count(const sand_sim *s) { return s->nw; }
 const sand_wall *sand_sim_wall(const sand_sim *s, size_t k) { return k < s->nw ? &s->w[k] : NULL; }
 size_t sand_sim_contact_count(const sand_sim *s) { return s->nc; }
@@ -556,8 +569,9 @@ int sand_sim_set_grain_velocity(sand_sim *s, size_t i, const double v[3], const 
 {
     if (i >= s->n) return sand_error(SAND_EINVAL, "grain %zu does not exist (%zu grains)", i, s->n);
     if (!finite3(v) || !finite3(w)) return sand_error(SAND_EINVAL, "grain %zu: velocity must be finite", i);
-    if (v) memcpy(s->g[i].v, v, sizeof s->g[i].v);
-    if (w) memcpy(s->g[i].w, w, sizeof s->g[i].w);
+    sand_grain *g = &s->g[s->slot[i]];
+    if (v) memcpy(g->v, v, sizeof g->v);
+    if (w) memcpy(g->w, w, sizeof g->w);
     /* The kinetic energy changed from outside: restart the balance. */
     if (s->have_E0) {
         sand_energy e;
@@ -575,9 +589,10 @@ int sand_sim_set_grain_load(sand_sim *s, size_t i, const double f[3], const doub
         s->load = calloc(s->cap ? s->cap : 1, sizeof *s->load);
         if (!s->load) return sand_error(SAND_ENOMEM, "out of memory (loads)");
     }
+    double *L = s->load[s->slot[i]];
     for (int k = 0; k < 3; k++) {
-        s->load[i][k] = f ? f[k] : 0.0;
-        s->load[i][3 + k] = t ? t[k] : 0.0;
+        L[k] = f ? f[k] : 0.0;
+        L[3 + k] = t ? t[k] : 0.0;
     }
     return SAND_OK;
 }
@@ -585,9 +600,9 @@ int sand_sim_set_grain_load(sand_sim *s, size_t i, const double f[3], const doub
 static const sim_pairc *pairc_of(const sand_sim *s, size_t i, size_t j, int wall)
 {
     if (!s->prepared || i >= s->n || (wall ? j >= s->nw : j >= s->n)) return NULL;
-    int ti = s->g[i].type;
+    int ti = s->g[s->slot[i]].type;
     return wall ? &s->pgw[j * (size_t)s->ntypes + ti]
-                : &s->pgg[(size_t)ti * s->ntypes + s->g[j].type];
+                : &s->pgg[(size_t)ti * s->ntypes + s->g[s->slot[j]].type];
 }
 
 const sand_pair *sand_sim_pair(const sand_sim *s, size_t i, size_t j, int wall)

@@ -19,7 +19,8 @@ typedef struct sim_pairc {
 
 /* One contact: the public view plus what the loop needs. */
 typedef struct sim_contact {
-    sand_contact pub;
+    sand_contact pub;    /* pub.i, pub.j: the user's indices */
+    size_t i, j;         /* internal grain indices (j: wall index for walls) */
     const sim_pairc *pc;
     long nb;          /* index of its neighbour-list entry */
     double V;         /* normal contact energy V(a) = U(a) - U(a_touch) */
@@ -57,8 +58,10 @@ typedef struct sim_observer {
 struct sand_sim {
     sand_material mat;
     /* grains */
-    sand_grain *g;
+    sand_grain *g;       /* internal order: spatial (Morton), cells.c */
     size_t n, cap;
+    size_t *id;          /* [cap] user index of internal grain k */
+    size_t *slot;        /* [cap] internal index of user grain i */
     double (*load)[6];   /* external force + torque per grain, or NULL */
     /* walls */
     sand_wall *w;
@@ -98,6 +101,10 @@ struct sand_sim {
     long *wnb_c;
     size_t wnb_n, wnb_cap;
     double (*x_built)[3];   /* positions at the last build */
+    /* spatial reordering scratch (cells.c) */
+    uint64_t *sort_key;     /* [2 n]: Morton key, old index */
+    void *sort_g;           /* [n] grains, loads, indices or contacts */
+    size_t sort_cap;
     double (*xw_built)[3];
     double skin;
     /* cells scratch */
