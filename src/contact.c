@@ -37,6 +37,17 @@ void sim_rotate(double n[3], const double w[3], double dt)
     for (int k = 0; k < 3; k++) n[k] += s * (bn[k] + bbn[k]);
 }
 
+/* The same map as a matrix: A = s ([b]x + b b^T - |b|^2 1), so that
+ * n' = n + A n (A = R - 1 keeps the small turn's digits). */
+void sim_rotation(double A[9], const double w[3], double dt)
+{
+    double b0 = 0.5 * dt * w[0], b1 = 0.5 * dt * w[1], b2 = 0.5 * dt * w[2];
+    double bb = b0 * b0 + b1 * b1 + b2 * b2, s = 2.0 / (1.0 + bb);
+    A[0] = s * (b0 * b0 - bb); A[1] = s * (b0 * b1 - b2); A[2] = s * (b0 * b2 + b1);
+    A[3] = s * (b1 * b0 + b2); A[4] = s * (b1 * b1 - bb); A[5] = s * (b1 * b2 - b0);
+    A[6] = s * (b2 * b0 - b1); A[7] = s * (b2 * b1 + b0); A[8] = s * (b2 * b2 - bb);
+}
+
 static int grow(void **p, size_t *cap, size_t need, size_t size)
 {
     if (need <= *cap) return SAND_OK;
@@ -91,9 +102,9 @@ static inline void work_weights(const sand_sim *sim, double *w0, double *w1)
 
 /* Tangential spring energies of a contact (W07): rolling k_r |xi|^2 / 2,
  * sliding k_s |zeta|^2 / 2, twisting k_t phi^2 / 2. */
-static void tangential_state(const sim_contact *c, double ri, double rj,
-                             double *Ur, double *Us, double *Ut, double xi[3],
-                             double zeta[3])
+static inline void tangential_state(const sim_contact *c, double ri, double rj,
+                                    double *Ur, double *Us, double *Ut, double xi[3],
+                                    double zeta[3], double *dn_out)
 {
     const sand_pair *p = &c->pc->p;
     const sand_contact *q = &c->pub;
@@ -103,6 +114,7 @@ static void tangential_state(const sim_contact *c, double ri, double rj,
         d[k] = ri * q->n1[k] - rj * q->n2[k];
     }
     double dn = dot3(d, q->n);
+    *dn_out = dn;
     for (int k = 0; k < 3; k++) zeta[k] = d[k] - dn * q->n[k]; /* W07: sliding displacement */
     *Ur = 0.5 * p->k_roll * dot3(xi, xi);
     *Us = 0.5 * p->k_slide * dot3(zeta, zeta);
@@ -131,15 +143,14 @@ static double slip_loss(const sand_sim *sim, double k, const double s_old[3],
  * have been turned with the grains. Returns the events it emits through
  * sim. fi, ti: force/torque on i; fj, tj: on j (a wall's are recorded). */
 static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double rj,
-                              double L, double fi[3], double ti[3], double fj[3],
-                              double tj[3])
+                              double L, double f[3], double ti[3], double tj[3])
 {
     const sand_pair *p = &c->pc->p;
     sand_contact *q = &c->pub;
     unsigned ch = sim->channels;
-    double Ur, Us, Ut, xi[3], zeta[3];
+    double Ur, Us, Ut, xi[3], zeta[3], dn;
     sim->counts.tangential_evals++;
-    tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta);
+    tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta, &dn);
     int rc = SAND_OK;
 
     if ((ch & SAND_CH_ROLL) && dot3(xi, xi) > p->xi_roll * p->xi_roll) {
@@ -149,14 +160,14 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
         double pre[3];
         memcpy(pre, xi, sizeof pre);
         for (int it = 0; it < 4 && dot3(xi, xi) > p->xi_roll * p->xi_roll; it++) {
-            double f = 1.0 - p->xi_roll / sqrt(dot3(xi, xi));
+            double back = 1.0 - p->xi_roll / sqrt(dot3(xi, xi));
             for (int k = 0; k < 3; k++) {
-                q->n1[k] -= f * xi[k] / ri;
-                q->n2[k] -= f * xi[k] / rj;
+                q->n1[k] -= back * xi[k] / ri;
+                q->n2[k] -= back * xi[k] / rj;
             }
             normalize3(q->n1);
             normalize3(q->n2);
-            tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta);
+            tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta, &dn);
         }
         double lost = slip_loss(sim, p->k_roll, q->xi, pre, xi);
         sim->e.diss_roll += lost;
@@ -170,14 +181,14 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
         double pre[3];
         memcpy(pre, zeta, sizeof pre);
         for (int it = 0; it < 4 && dot3(zeta, zeta) > p->xi_slide * p->xi_slide; it++) {
-            double f = (1.0 - p->xi_slide / sqrt(dot3(zeta, zeta))) / (ri + rj);
+            double back = (1.0 - p->xi_slide / sqrt(dot3(zeta, zeta))) / (ri + rj);
             for (int k = 0; k < 3; k++) {
-                q->n1[k] -= f * zeta[k];
-                q->n2[k] += f * zeta[k];
+                q->n1[k] -= back * zeta[k];
+                q->n2[k] += back * zeta[k];
             }
             normalize3(q->n1);
             normalize3(q->n2);
-            tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta);
+            tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta, &dn);
         }
         double lost = slip_loss(sim, p->k_slide, q->zeta, pre, zeta);
         sim->e.diss_slide += lost;
@@ -207,27 +218,25 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
 
     double tmp[3];
     if (ch & SAND_CH_ROLL) {
-        /* Torques -dU/dtheta of U = k_r |xi|^2 / 2 (W07): -k_r R n_i x xi. */
-        double s = -p->k_roll * p->R;
-        cross3(q->n1, xi, tmp);
-        for (int k = 0; k < 3; k++) ti[k] += s * tmp[k];
-        cross3(q->n2, xi, tmp);
-        for (int k = 0; k < 3; k++) tj[k] += s * tmp[k];
+        /* Torques -dU/dtheta of U = k_r |xi|^2 / 2 (W07): -k_r R n_i x xi;
+         * with xi = R (n1 + n2): n1 x xi = R n1 x n2 = -n2 x xi. */
+        double s = p->k_roll * p->R * p->R;
+        cross3(q->n1, q->n2, tmp);
+        for (int k = 0; k < 3; k++) {
+            ti[k] -= s * tmp[k];
+            tj[k] += s * tmp[k];
+        }
     }
     if (ch & SAND_CH_SLIDE) {
         /* Gradients of U = k_s |P d|^2 / 2, d = r_i n1 - r_j n2, P = 1 - n n:
          * F_j = k_s (d.n)/L zeta = -F_i; T_i = -k_s r_i n1 x zeta,
          * T_j = k_s r_j n2 x zeta (W07 form, exact derivative). */
-        double dn = ri * dot3(q->n1, q->n) - rj * dot3(q->n2, q->n);
-        double s = p->k_slide * dn / L;
-        for (int k = 0; k < 3; k++) {
-            fj[k] += s * zeta[k];
-            fi[k] -= s * zeta[k];
-        }
+        double s = p->k_slide * dn / L, si = p->k_slide * ri, sj = p->k_slide * rj;
+        for (int k = 0; k < 3; k++) f[k] += s * zeta[k];
         cross3(q->n1, zeta, tmp);
-        for (int k = 0; k < 3; k++) ti[k] -= p->k_slide * ri * tmp[k];
+        for (int k = 0; k < 3; k++) ti[k] -= si * tmp[k];
         cross3(q->n2, zeta, tmp);
-        for (int k = 0; k < 3; k++) tj[k] += p->k_slide * rj * tmp[k];
+        for (int k = 0; k < 3; k++) tj[k] += sj * tmp[k];
     }
     if (ch & SAND_CH_TWIST) {
         /* U = k_t phi^2 / 2 with d phi/dt = (w_i - w_j).n: T_i = -k_t phi n. */
@@ -240,19 +249,19 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
     return SAND_OK;
 }
 
-/* Apply a force pair to the grains / wall. */
-static inline void apply(sand_sim *sim, const sim_contact *c, const double fi[3],
-                         const double ti[3], const double fj[3], const double tj[3])
+/* Apply a force pair to the grains / wall: f on j, -f on i. */
+static inline void apply(sand_sim *sim, const sim_contact *c, const double f[3],
+                         const double ti[3], const double tj[3])
 {
     const sand_contact *q = &c->pub;
     sand_grain *gi = &sim->g[c->i];
-    for (int k = 0; k < 3; k++) { gi->f[k] += fi[k]; gi->t[k] += ti[k]; }
+    for (int k = 0; k < 3; k++) { gi->f[k] -= f[k]; gi->t[k] += ti[k]; }
     if (q->j_is_wall) {
         sand_wall *w = &sim->w[c->j];
-        for (int k = 0; k < 3; k++) { w->f[k] += fj[k]; w->t[k] += tj[k]; }
+        for (int k = 0; k < 3; k++) { w->f[k] += f[k]; w->t[k] += tj[k]; }
     } else {
         sand_grain *gj = &sim->g[c->j];
-        for (int k = 0; k < 3; k++) { gj->f[k] += fj[k]; gj->t[k] += tj[k]; }
+        for (int k = 0; k < 3; k++) { gj->f[k] += f[k]; gj->t[k] += tj[k]; }
     }
 }
 
@@ -313,16 +322,17 @@ static int contact_force(sand_sim *sim, sim_contact *c, double delta, double L)
     const sim_pairc *pc = c->pc;
     unsigned ch = sim->channels;
     double ri = sim->g[c->i].r, rj = q->j_is_wall ? sim->w[c->j].r : sim->g[c->j].r;
-    double fi[3] = {0, 0, 0}, ti[3] = {0, 0, 0}, fj[3] = {0, 0, 0}, tj[3] = {0, 0, 0};
+    double f[3], ti[3] = {0, 0, 0}, tj[3] = {0, 0, 0};
     double F = 0.0, Fd = 0.0;
     q->delta = delta;
     if (ch & SAND_CH_NORMAL) {
-        /* Stable JKR branch a(delta) (PD08 eq. 15 inverted), F(a) eq. 13. */
+        /* Stable JKR branch a(delta) (PD08 eq. 15 inverted), F(a) eq. 13:
+         * F = 4 F_c ((a/a0)^3 - (a/a0)^(3/2)) = 4 F_c y^3 (y^3 - 1), y^2 = a/a0.
+         * The potential V(a) is evaluated only when asked (contact_energy). */
         double a = jkr_radius_warm(&pc->p, delta, &c->y);
+        double y3 = c->y * c->y * c->y;
         q->a = a;
-        F = sand_jkr_force(&pc->p, a);
-        c->V = sand_jkr_potential(&pc->p, a) - pc->U_touch; /* V = U(a) - U(a_touch) */
-        sim->pot_n += c->V;
+        F = 4.0 * pc->p.Fc * y3 * (y3 - 1.0);
         sim->counts.normal_evals++;
     }
     if (ch & SAND_CH_DAMPING) {
@@ -333,18 +343,12 @@ static int contact_force(sand_sim *sim, sim_contact *c, double delta, double L)
     q->F_n = F;
     c->Fd = Fd;
     double Ft = F + Fd;
-    for (int k = 0; k < 3; k++) {
-        fi[k] = -Ft * q->n[k];
-        fj[k] = Ft * q->n[k];
-    }
+    for (int k = 0; k < 3; k++) f[k] = Ft * q->n[k];
     if (ch & SAND_CH_TANGENTIAL) {
-        int rc = contact_tangential(sim, c, ri, rj, L, fi, ti, fj, tj);
+        int rc = contact_tangential(sim, c, ri, rj, L, f, ti, tj);
         if (rc) return rc;
-        sim->pot_r += c->Ur;
-        sim->pot_s += c->Us;
-        sim->pot_t += c->Ut_w;
     }
-    apply(sim, c, fi, ti, fj, tj);
+    apply(sim, c, f, ti, tj);
     c->Fn_prev = F;
     c->delta_prev = delta;
     c->Ut = c->Ur + c->Us + c->Ut_w;
@@ -449,7 +453,7 @@ static int contact_form(sand_sim *sim, size_t i, size_t j, int wall, long nb,
     /* Exact work from touch to delta is -V(delta); the integrator's is
      * -w1 F (delta - delta_prev). */
     f.dE = (sim->channels & SAND_CH_NORMAL)
-        ? -c->V + w1 * c->Fn_prev * (delta - delta_prev) : 0.0;
+        ? -sim_contact_energy(c) + w1 * c->Fn_prev * (delta - delta_prev) : 0.0;
     if ((sim->channels & SAND_CH_ASPERITY) && u_touch < 0) {
         /* Asperity loss at first contact (PD08 eqs. 7-10), shared model:
          * E_kin of the relative normal motion at touch, loss capped by it. */
@@ -484,7 +488,8 @@ static int contact_break(sand_sim *sim, size_t k, double delta)
         f.mu = c->pc->mu;
         f.pc = c->pc;
         f.sign = 1.0;
-        f.dE = (c->V - c->pc->E_hyst) + w0 * c->Fn_prev * (delta - c->delta_prev);
+        /* V at the last evaluation (the contact radius is still its) */
+        f.dE = (sim_contact_energy(c) - c->pc->E_hyst) + w0 * c->Fn_prev * (delta - c->delta_prev);
         rc = fix_push(sim, &f);
         if (rc) return rc;
     }
@@ -505,7 +510,6 @@ static inline void damping_account(sand_sim *sim, sim_contact *c, double Fd_prev
 int sim_contacts_update(sand_sim *sim)
 {
     int rc;
-    sim->pot_n = sim->pot_r = sim->pot_s = sim->pot_t = 0.0;
     int damp = (sim->channels & SAND_CH_DAMPING) != 0;
     /* Existing contacts: break, or force. */
     for (size_t k = 0; k < sim->nc;) {

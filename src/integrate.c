@@ -8,9 +8,15 @@
 
 static void kick(sand_sim *sim, double h)
 {
+    /* grains of one type share mass and inertia: 1/m, 1/I per type */
+    double a_t[SAND_MAX_TYPES], b_t[SAND_MAX_TYPES];
+    for (int t = 0; t < sim->ntypes; t++) {
+        a_t[t] = h * sim->type_inv_m[t];
+        b_t[t] = h * sim->type_inv_I[t];
+    }
     for (size_t i = 0; i < sim->n; i++) {
         sand_grain *g = &sim->g[i];
-        double a = h / g->m, b = h / g->I;
+        double a = a_t[g->type], b = b_t[g->type];
         for (int k = 0; k < 3; k++) {
             g->v[k] += a * g->f[k];
             g->w[k] += b * g->t[k];
@@ -39,15 +45,19 @@ static void drift(sand_sim *sim, double dt)
     }
     if (sim->channels & SAND_CH_TANGENTIAL) {
         /* Contact pointers turn with their grain (W07); walls do not turn.
-         * The twisting angle integrates the relative spin about the normal. */
+         * The twisting angle integrates the relative spin about the normal.
+         * Each grain's turn, the Cayley map of sim_rotate, as a matrix
+         * once per grain: n' = n + A n. */
         static const double zero[3] = {0, 0, 0};
+        double (*A)[9] = sim->rot;
+        for (size_t i = 0; i < sim->n; i++) sim_rotation(A[i], sim->g[i].w, dt);
         for (size_t k = 0; k < sim->nc; k++) {
             sim_contact *c = &sim->c[k];
             sand_contact *q = &c->pub;
             const double *wi = sim->g[c->i].w;
             const double *wj = q->j_is_wall ? zero : sim->g[c->j].w;
-            sim_rotate(q->n1, wi, dt);
-            if (!q->j_is_wall) sim_rotate(q->n2, wj, dt);
+            sim_rotate_by(q->n1, A[c->i]);
+            if (!q->j_is_wall) sim_rotate_by(q->n2, A[c->j]);
             q->phi += dt * ((wi[0] - wj[0]) * q->n[0] + (wi[1] - wj[1]) * q->n[1] +
                             (wi[2] - wj[2]) * q->n[2]);
         }

@@ -43,7 +43,7 @@ void sand_sim_free(sand_sim *s)
 {
     if (!s) return;
     free(s->g); free(s->id); free(s->slot); free(s->load); free(s->w);
-    free(s->sort_key); free(s->sort_g);
+    free(s->sort_key); free(s->sort_g); free(s->rot);
     free(s->pgg); free(s->pgw);
     free(s->c);
     free(s->nb_start); free(s->nb_j); free(s->nb_c);
@@ -417,6 +417,10 @@ int sand_sim_prepare(sand_sim *s)
     if (rc) return rc;
     double rmin = INFINITY, dcmax = 0;
     for (int a = 0; a < s->ntypes; a++) rmin = fmin(rmin, s->type_r[a]);
+    for (size_t i = 0; i < s->n; i++) {
+        s->type_inv_m[s->g[i].type] = 1.0 / s->g[i].m;   /* one mass per radius */
+        s->type_inv_I[s->g[i].type] = 1.0 / s->g[i].I;
+    }
     for (int k = 0; k < s->ntypes * s->ntypes; k++) dcmax = fmax(dcmax, s->pgg[k].p.delta_c);
     for (size_t k = 0; k < s->nw * (size_t)s->ntypes; k++) dcmax = fmax(dcmax, s->pgw[k].p.delta_c);
     /* Skin of the neighbour list: a tenth of the smallest radius, and
@@ -426,7 +430,8 @@ int sand_sim_prepare(sand_sim *s)
     s->wnb_start = calloc(s->nw + 1, sizeof *s->wnb_start);
     s->x_built = calloc(s->n + 1, sizeof *s->x_built);
     s->xw_built = calloc(s->nw + 1, sizeof *s->xw_built);
-    if (!s->nb_start || !s->wnb_start || !s->x_built || !s->xw_built)
+    s->rot = calloc(s->n + 1, sizeof *s->rot);
+    if (!s->nb_start || !s->wnb_start || !s->x_built || !s->xw_built || !s->rot)
         return sand_error(SAND_ENOMEM, "out of memory (neighbour lists)");
     if ((rc = sim_neighbors_build(s))) return rc;
     if ((rc = sim_contacts_initial(s))) return rc;
@@ -457,16 +462,25 @@ void sand_sim_energy(const sand_sim *s, sand_energy *e)
 {
     *e = s->e;
     sim_kinetic(s, &e->kin_trans, &e->kin_rot);
-    e->pot_normal = s->pot_n;
-    e->pot_roll = s->pot_r;
-    e->pot_slide = s->pot_s;
-    e->pot_twist = s->pot_t;
+    /* potentials of the live contacts at their last evaluation */
+    double pn = 0, pr = 0, ps = 0, pt = 0;
+    for (size_t k = 0; k < s->nc; k++) {
+        const sim_contact *c = &s->c[k];
+        pn += sim_contact_energy(c);
+        pr += c->Ur;
+        ps += c->Us;
+        pt += c->Ut_w;
+    }
+    e->pot_normal = pn;
+    e->pot_roll = pr;
+    e->pot_slide = ps;
+    e->pot_twist = pt;
     e->kinetic = e->kin_trans + e->kin_rot;
     e->potential = e->pot_normal + e->pot_roll + e->pot_slide + e->pot_twist;
     e->dissipated = e->diss_break + e->diss_roll + e->diss_slide + e->diss_twist +
                     e->diss_asperity + e->diss_damping;
     e->total = e->kinetic + e->potential + e->dissipated - e->work_walls - e->work_external;
-    e->scale = fabs(e->kinetic) + fabs(s->pot_n) + s->pot_r + s->pot_s + s->pot_t +
+    e->scale = fabs(e->kinetic) + fabs(pn) + pr + ps + pt +
                fabs(e->dissipated) + fabs(e->work_walls) + fabs(e->work_external);
 }
 

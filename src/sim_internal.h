@@ -23,7 +23,6 @@ typedef struct sim_contact {
     size_t i, j;         /* internal grain indices (j: wall index for walls) */
     const sim_pairc *pc;
     long nb;          /* index of its neighbour-list entry */
-    double V;         /* normal contact energy V(a) = U(a) - U(a_touch) */
     double y;         /* sqrt(a/a0) at the last evaluation (0: none yet) */
     double Fn_prev;   /* JKR normal force at the last evaluation [dyn] */
     double Fd;        /* damping force at the last evaluation [dyn] */
@@ -68,6 +67,7 @@ struct sand_sim {
     size_t nw, capw;
     /* radii types */
     double type_r[SAND_MAX_TYPES];
+    double type_inv_m[SAND_MAX_TYPES], type_inv_I[SAND_MAX_TYPES]; /* set by prepare */
     int ntypes;
     sim_pairc *pgg;      /* [ntypes * ntypes] */
     sim_pairc *pgw;      /* [nw * ntypes] */
@@ -104,6 +104,7 @@ struct sand_sim {
     /* spatial reordering scratch (cells.c) */
     uint64_t *sort_key;     /* [2 n]: Morton key, old index */
     void *sort_g;           /* [n] grains, loads, indices or contacts */
+    double (*rot)[9];       /* [n] each grain's turn over a drift (integrate.c) */
     size_t sort_cap;
     double (*xw_built)[3];
     double skin;
@@ -114,7 +115,6 @@ struct sand_sim {
     sand_energy e;       /* dissipated, works accumulated; rest computed */
     double E0;           /* total at the start */
     int have_E0;
-    double pot_n, pot_r, pot_s, pot_t; /* sums at the current step */
     /* fixes and events of the current step */
     sim_fix *fix;
     size_t nfix, capfix;
@@ -126,6 +126,14 @@ struct sand_sim {
     char errbuf[256];
 };
 
+/* Normal contact energy V(a) = U(a) - U(a_touch) at the contact radius of
+ * the last evaluation (sand_jkr_contact_energy; 0 with the normal channel
+ * off, where a stays 0 and is not used). */
+static inline double sim_contact_energy(const sim_contact *c)
+{
+    return c->pub.a > 0 ? sand_jkr_potential(&c->pc->p, c->pub.a) - c->pc->U_touch : 0.0;
+}
+
 /* contact.c */
 int sim_contacts_update(sand_sim *sim);            /* forces of all contacts */
 int sim_contacts_initial(sand_sim *sim);           /* contacts at t = 0 */
@@ -133,6 +141,14 @@ int sim_fixes_apply(sand_sim *sim);                /* event energy corrections *
 int sim_event_push(sand_sim *sim, sand_event_kind kind, size_t i, size_t j,
                    int j_is_wall, double energy);
 void sim_rotate(double n[3], const double w[3], double dt);
+void sim_rotation(double A[9], const double w[3], double dt);  /* sim_rotate as n += A n */
+static inline void sim_rotate_by(double n[3], const double A[9])
+{
+    double x = n[0], y = n[1], z = n[2];
+    n[0] = x + (A[0] * x + A[1] * y + A[2] * z);
+    n[1] = y + (A[3] * x + A[4] * y + A[5] * z);
+    n[2] = z + (A[6] * x + A[7] * y + A[8] * z);
+}
 
 /* cells.c */
 int sim_neighbors_build(sand_sim *sim);
