@@ -153,12 +153,15 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
     tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta, &dn);
     int rc = SAND_OK;
 
+    /* The springs as the drift left them, before any slip. */
+    double xi_pre[3], zeta_pre[3], phi_pre = q->phi;
+    memcpy(xi_pre, xi, sizeof xi_pre);
+    memcpy(zeta_pre, zeta, sizeof zeta_pre);
+    unsigned slipped = 0;
     if ((ch & SAND_CH_ROLL) && dot3(xi, xi) > p->xi_roll * p->xi_roll) {
         /* Rolling limit (DT97, W07): move both pointers back so that
          * |xi| = xi_crit, with r_i e_i = r_j e_j so that zeta is unchanged
          * (to first order; repeated for the normalisation). */
-        double pre[3];
-        memcpy(pre, xi, sizeof pre);
         for (int it = 0; it < 4 && dot3(xi, xi) > p->xi_roll * p->xi_roll; it++) {
             double back = 1.0 - p->xi_roll / sqrt(dot3(xi, xi));
             for (int k = 0; k < 3; k++) {
@@ -169,17 +172,11 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
             normalize3(q->n2);
             tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta, &dn);
         }
-        double lost = slip_loss(sim, p->k_roll, q->xi, pre, xi);
-        sim->e.diss_roll += lost;
-        sim->counts.roll_slips++;
-        rc = sim_event_push(sim, SAND_EV_ROLL, c->i, c->j, q->j_is_wall, lost);
-        if (rc) return rc;
+        slipped |= SAND_CH_ROLL;
     }
     if ((ch & SAND_CH_SLIDE) && dot3(zeta, zeta) > p->xi_slide * p->xi_slide) {
         /* Sliding limit (W07): move the pointers so that |zeta| = xi_slide,
          * with e_i = -e_j so that xi is unchanged. */
-        double pre[3];
-        memcpy(pre, zeta, sizeof pre);
         for (int it = 0; it < 4 && dot3(zeta, zeta) > p->xi_slide * p->xi_slide; it++) {
             double back = (1.0 - p->xi_slide / sqrt(dot3(zeta, zeta))) / (ri + rj);
             for (int k = 0; k < 3; k++) {
@@ -190,24 +187,50 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
             normalize3(q->n2);
             tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta, &dn);
         }
-        double lost = slip_loss(sim, p->k_slide, q->zeta, pre, zeta);
-        sim->e.diss_slide += lost;
-        sim->counts.slide_slips++;
-        rc = sim_event_push(sim, SAND_EV_SLIDE, c->i, c->j, q->j_is_wall, lost);
-        if (rc) return rc;
+        slipped |= SAND_CH_SLIDE;
     }
     if ((ch & SAND_CH_TWIST) && fabs(q->phi) > p->phi_twist) {
         /* Twisting limit (W07): the angle slips back to phi_crit. */
-        double pre = q->phi;
         q->phi = copysign(p->phi_twist, q->phi);
         Ut = 0.5 * p->k_twist * q->phi * q->phi;
-        /* the same rule as slip_loss, in one dimension */
-        double o[3] = {c->phi_prev, 0, 0}, b[3] = {pre, 0, 0}, a[3] = {q->phi, 0, 0};
-        double lost = slip_loss(sim, p->k_twist, o, b, a);
-        sim->e.diss_twist += lost;
-        sim->counts.twist_slips++;
-        rc = sim_event_push(sim, SAND_EV_TWIST, c->i, c->j, q->j_is_wall, lost);
-        if (rc) return rc;
+        slipped |= SAND_CH_TWIST;
+    }
+    if (slipped) {
+        /* Each spring's loss by the integrator's own work (slip_loss), from
+         * the drift's state to the state after all slips: a slip of one
+         * spring moves the pointers of the others too (second order in
+         * the slip), and that change is lost as well. The part of
+         * slip_loss an elastic step would have (Euler's own error; zero
+         * for Verlet) is not a loss. A spring that did not slip gives its
+         * change to the first one that did. */
+        double o[3] = {c->phi_prev, 0, 0}, b[3] = {phi_pre, 0, 0}, a[3] = {q->phi, 0, 0};
+        double D[3] = {0, 0, 0};
+        if (ch & SAND_CH_ROLL)
+            D[0] = slip_loss(sim, p->k_roll, q->xi, xi_pre, xi) - slip_loss(sim, p->k_roll, q->xi, xi_pre, xi_pre);
+        if (ch & SAND_CH_SLIDE)
+            D[1] = slip_loss(sim, p->k_slide, q->zeta, zeta_pre, zeta) -
+                   slip_loss(sim, p->k_slide, q->zeta, zeta_pre, zeta_pre);
+        if (ch & SAND_CH_TWIST)
+            D[2] = slip_loss(sim, p->k_twist, o, b, a) - slip_loss(sim, p->k_twist, o, b, b);
+        static const unsigned bit[3] = {SAND_CH_ROLL, SAND_CH_SLIDE, SAND_CH_TWIST};
+        int first = (slipped & SAND_CH_ROLL) ? 0 : (slipped & SAND_CH_SLIDE) ? 1 : 2;
+        for (int m = 0; m < 3; m++)
+            if (!(slipped & bit[m]) && m != first) { D[first] += D[m]; D[m] = 0; }
+        if (slipped & SAND_CH_ROLL) {
+            sim->e.diss_roll += D[0];
+            sim->counts.roll_slips++;
+            if ((rc = sim_event_push(sim, SAND_EV_ROLL, c->i, c->j, q->j_is_wall, D[0]))) return rc;
+        }
+        if (slipped & SAND_CH_SLIDE) {
+            sim->e.diss_slide += D[1];
+            sim->counts.slide_slips++;
+            if ((rc = sim_event_push(sim, SAND_EV_SLIDE, c->i, c->j, q->j_is_wall, D[1]))) return rc;
+        }
+        if (slipped & SAND_CH_TWIST) {
+            sim->e.diss_twist += D[2];
+            sim->counts.twist_slips++;
+            if ((rc = sim_event_push(sim, SAND_EV_TWIST, c->i, c->j, q->j_is_wall, D[2]))) return rc;
+        }
     }
     c->phi_prev = q->phi;
     memcpy(q->xi, xi, sizeof xi);
@@ -470,13 +493,40 @@ static int contact_form(sand_sim *sim, size_t i, size_t j, int wall, long nb,
  * exact work from delta_prev to -delta_c is V(delta_prev) - E_hyst; the
  * integrator's is -w0 F_prev (delta - delta_prev). The elastic energy left,
  * E_hyst plus the tangential springs', is dissipated by breaking. */
-static int contact_break(sand_sim *sim, size_t k, double delta)
+/* Work the tangential springs did on the grains over the breaking drift,
+ * by the integrator's rule: only the old forces acted (weight w0), over
+ * the springs' displacement from the last evaluation to the state the
+ * drift left them in (pointers turned, current normal n):
+ * W = -w0 sum k s_old . (s_pre - s_old), as in slip_loss. The springs'
+ * energy at the last evaluation minus W is what breaking dissipates. */
+static double tangential_break_work(const sand_sim *sim, sim_contact *c, const double n[3],
+                                    double w0)
+{
+    const sand_pair *p = &c->pc->p;
+    sand_contact *q = &c->pub;
+    unsigned ch = sim->channels;
+    double ri = sim->g[c->i].r, rj = q->j_is_wall ? sim->w[c->j].r : sim->g[c->j].r;
+    double n_old[3], Ur, Us, Ut, xi[3], zeta[3], dn, W = 0.0;
+    memcpy(n_old, q->n, sizeof n_old);
+    memcpy(q->n, n, sizeof q->n);
+    tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta, &dn);
+    memcpy(q->n, n_old, sizeof q->n);
+    for (int k = 0; k < 3; k++) {
+        if (ch & SAND_CH_ROLL) W -= p->k_roll * q->xi[k] * (xi[k] - q->xi[k]);
+        if (ch & SAND_CH_SLIDE) W -= p->k_slide * q->zeta[k] * (zeta[k] - q->zeta[k]);
+    }
+    if (ch & SAND_CH_TWIST) W -= p->k_twist * c->phi_prev * (q->phi - c->phi_prev);
+    return w0 * W;
+}
+
+static int contact_break(sand_sim *sim, size_t k, double delta, const double n[3])
 {
     sim_contact *c = &sim->c[k];
     sand_contact *q = &c->pub;
     double w0, w1;
     work_weights(sim, &w0, &w1);
     double lost = c->pc->E_hyst * ((sim->channels & SAND_CH_NORMAL) ? 1.0 : 0.0) + c->Ut;
+    if (sim->channels & SAND_CH_TANGENTIAL) lost -= tangential_break_work(sim, c, n, w0);
     sim->e.diss_break += lost;
     sim->counts.broken++;
     int rc = sim_event_push(sim, SAND_EV_BROKEN, c->i, c->j, q->j_is_wall, lost);
@@ -524,7 +574,7 @@ int sim_contacts_update(sand_sim *sim)
                 work_weights(sim, &w0, &w1);
                 sim->e.diss_damping += w0 * c->Fd * (delta - c->delta_prev);
             }
-            rc = contact_break(sim, k, delta);
+            rc = contact_break(sim, k, delta, n);
             if (rc) return rc;
             continue;
         }

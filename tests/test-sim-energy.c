@@ -70,7 +70,7 @@ static sand_sim *aggregate_sim(size_t n, unsigned ch, double vscale, double spp)
 
 int main(void)
 {
-    tap_plan(12);
+    tap_plan(15);
     sand_material_preset("silica", &silica);
     sand_pair p;
     sand_pair_init(&p, &silica, r, r);
@@ -88,11 +88,12 @@ int main(void)
     sand_sim_free(s);
 
     /* 3-5: undamped aggregate, every conservative channel on, grains set
-     * moving at 0.3 v_crit (contacts vibrate, roll and slip, some break
-     * and re-form). The bookkeeping is exact for slips and breaks; what
-     * is left is Verlet's O(dt^2) energy fluctuation, ~ (omega dt)^2/8 of
-     * the vibration energy (measured here: 3.8e-6, 9.5e-7, 2.4e-7 of the
-     * scale at 1000, 2000, 4000 steps per period: second order).
+     * moving at 0.3 v_crit (contacts vibrate, roll and slip; at this speed
+     * none breaks: the 2 v_crit run below tests breaks). The bookkeeping
+     * is exact for slips; what is left is Verlet's O(dt^2) energy
+     * fluctuation, ~ (omega dt)^2/8 of the vibration energy (measured
+     * here: 3.8e-6, 9.5e-7, 2.4e-7 of the scale at 1000, 2000, 4000 steps
+     * per period: second order; 1.3e-3 at the default 50).
      * Tolerance 1e-6 of the energy scale at 4000 steps per period. */
     s = aggregate_sim(40, SAND_CH_NORMAL | SAND_CH_TANGENTIAL, 0.3 * p.v_crit, 4000);
     sand_sim_prepare(s);
@@ -115,7 +116,46 @@ int main(void)
     tap_ok(worst < 1e-6, "energy balance closes to %.2g of the scale (tolerance 1e-6)", worst);
     sand_sim_free(s);
 
-    /* 6: the same at the default step: Verlet's fluctuation only, < 1e-2. */
+    /* 6-8: the same aggregate at 2 v_crit, where contacts
+     * break and form and all three springs slip. Each break must account
+     * the tangential springs' work over the breaking drift, and each slip
+     * the change it makes to the other springs; then the error is Verlet's
+     * own, second order (measured: 1.5e-5 of the scale at 1000 steps per
+     * period, 1.1e-6 at 4000; without those two corrections 3.7e-4 and
+     * 9.5e-5, first order). Tolerances: 3e-6 at 4000 (the measurement
+     * with a factor 3 for other platforms' rounding of a chaotic run),
+     * and the ratio between 1000 and 4000 above 8 (second order gives 16,
+     * first order 4). */
+    {
+        double err[2];
+        for (int k = 0; k < 2; k++) {
+            s = aggregate_sim(40, SAND_CH_NORMAL | SAND_CH_TANGENTIAL, 2.0 * p.v_crit, k ? 4000 : 1000);
+            sand_sim_prepare(s);
+            sand_sim_energy(s, &e);
+            E0 = e.total;
+            err[k] = 0;
+            for (int q = 0; q < 200 && rc == 0; q++) {   /* sampled every 0.1 period */
+                rc = sand_sim_run(s, (q + 1) * 0.1 * p.period);
+                sand_sim_energy(s, &e);
+                err[k] = fmax(err[k], fabs(e.total - E0) / e.scale);
+            }
+            sand_sim_counts(s, &cn);
+            sand_sim_free(s);
+        }
+        tap_diag("aggregate of 40 at 2 v_crit: %llu made, %llu broken, %llu roll / %llu slide / %llu twist slips; "
+                 "energy balance %.3g (1000 steps per period), %.3g (4000) of the scale",
+                 (unsigned long long)cn.made, (unsigned long long)cn.broken, (unsigned long long)cn.roll_slips,
+                 (unsigned long long)cn.slide_slips, (unsigned long long)cn.twist_slips, err[0], err[1]);
+        tap_ok(rc == 0 && cn.made > 0 && cn.broken > 0 && cn.roll_slips > 0 && cn.slide_slips > 0 &&
+                   cn.twist_slips > 0,
+               "2 v_crit: contacts break and form, every spring slips");
+        tap_ok(err[1] < 3e-6, "2 v_crit: energy balance closes to %.2g of the scale at 4000 steps per period "
+               "(tolerance 3e-6)", err[1]);
+        tap_ok(err[0] / err[1] > 8, "2 v_crit: the balance converges at second order (error ratio %.3g "
+               "from 1000 to 4000 steps per period, > 8)", err[0] / err[1]);
+    }
+
+    /* 9: the same at 0.3 v_crit and the default step: Verlet's fluctuation only, < 1e-2. */
     s = aggregate_sim(40, SAND_CH_NORMAL | SAND_CH_TANGENTIAL, 0.3 * p.v_crit, 0);
     sand_sim_prepare(s);
     sand_sim_energy(s, &e);
@@ -127,7 +167,7 @@ int main(void)
            fabs(e.total - E0) / e.scale);
     sand_sim_free(s);
 
-    /* 7-8: a time step beyond Verlet's stability (omega dt > 2), the
+    /* 10-11: a time step beyond Verlet's stability (omega dt > 2), the
      * resolution floor waived (test-sim-dt checks the refusal): the run
      * stops with SAND_EUNSTABLE and says what to change. */
     s = aggregate_sim(40, SAND_CH_NORMAL, 0.3 * p.v_crit, 1.5);
@@ -138,7 +178,7 @@ int main(void)
            sand_errmsg());
     sand_sim_free(s);
 
-    /* 9-10: bad input. */
+    /* 12-13: bad input. */
     s = sand_sim_alloc(&silica);
     double x0[3] = {0, 0, 0};
     long id = sand_sim_add_grain(s, x0, NULL, NULL, -1.0);
@@ -150,7 +190,7 @@ int main(void)
            sand_errmsg());
     sand_sim_free(s);
 
-    /* 11-12: speed, every channel on, ~1000 grains. */
+    /* 14-15: speed, every channel on, ~1000 grains. */
     s = aggregate_sim(1000, SAND_CH_ALL & ~SAND_CH_ASPERITY, 0.1 * p.v_crit, 0);
     sand_sim_prepare(s);
     size_t nc0 = sand_sim_contact_count(s);
