@@ -485,6 +485,11 @@ static int contact_form(sand_sim *sim, size_t i, size_t j, int wall, long nb,
         f.E_asp = E < E_kin ? E : E_kin;
         f.asperity = 1;
     }
+    if (u_touch * u_touch > c->pc->u2_fast && u_touch < 0) {
+        /* Too fast for dt even after the asperity loss? (impact.c) */
+        double E_kin = 0.5 * f.mu * u_touch * u_touch - f.E_asp;
+        if (E_kin > 0.5 * f.mu * c->pc->u2_fast) return sim_impact_stop(sim, c, u_touch, E_kin);
+    }
     if (f.dE != 0.0 || f.asperity) return fix_push(sim, &f);
     return SAND_OK;
 }
@@ -579,10 +584,34 @@ int sim_contacts_update(sand_sim *sim)
             continue;
         }
         memcpy(q->n, n, sizeof n);
-        double delta_prev = c->delta_prev, Fd_prev = c->Fd;
+        double delta_prev = c->delta_prev, Fd_prev = c->Fd, Fn_prev = c->Fn_prev;
+        /* Near touch (the step's overlap change exceeds the smaller
+         * overlap), the JKR force curves over a step (Hertz-like F'' ~
+         * delta^-1/2 for a fast impact): the trapezoid work Verlet does
+         * there is off by ~0.1 F(h) h, h = |d delta|. The touch fix makes
+         * the entering step exact; without the same on the way out a fast
+         * impact gained up to 1 % (e = 1.009 at 100 m/s). So such a step
+         * is made exact too: V(delta_prev) - V(delta) replaces the
+         * trapezoid work (Verlet only: Euler's kinetic change is not its
+         * left-point work). One comparison on other steps. */
+        int near_touch = (sim->channels & SAND_CH_NORMAL) && sim->integ == SAND_INT_VERLET &&
+                         fmin(delta, delta_prev) < fabs(delta - delta_prev);
+        double V_prev = near_touch ? sim_contact_energy(c) : 0.0;
         rc = contact_force(sim, c, delta, L);
         if (rc) return rc;
         if (damp) damping_account(sim, c, Fd_prev, c->Fd, delta_prev, delta);
+        if (near_touch) {
+            double w0, w1;
+            work_weights(sim, &w0, &w1);
+            sim_fix f = {0};
+            f.i = c->i; f.j = c->j; f.j_is_wall = q->j_is_wall;
+            memcpy(f.n, q->n, sizeof f.n);
+            f.mu = c->pc->mu;
+            f.pc = c->pc;
+            f.sign = delta > delta_prev ? -1.0 : 1.0;
+            f.dE = (V_prev - sim_contact_energy(c)) + (w0 * Fn_prev + w1 * c->Fn_prev) * (delta - delta_prev);
+            if ((rc = fix_push(sim, &f))) return rc;
+        }
         k++;
     }
     /* New grain-grain contacts from the neighbour list. */

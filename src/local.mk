@@ -4,7 +4,7 @@ include_HEADERS += src/sand.h
 # Foundation: materials, the JKR law, asperities.
 SAND_FOUNDATION_SRC = src/error.c src/material.c src/jkr.c src/plastic.c
 # Simulation engine.
-SAND_SIM_SRC = src/sim.c src/contact.c src/integrate.c src/cells.c
+SAND_SIM_SRC = src/sim.c src/contact.c src/integrate.c src/cells.c src/impact.c
 noinst_HEADERS += src/sim_internal.h
 # Scene builders.
 SAND_BUILD_SRC = src/build.c src/build_rng.c src/build_pca.c src/build_rbd.c \

@@ -335,8 +335,31 @@ int sand_sim_set_dt(sand_sim *sim, double dt);
  * 1.03 % at 200). */
 #define SAND_STEPS_PER_PERIOD_MIN_VERLET 20.0
 #define SAND_STEPS_PER_PERIOD_MIN_EULER 250.0
+/* Fast impacts (impact.c): a contact forming at relative normal speed u
+ * compresses to V(a_max) = mu u^2/2 (pure JKR), where the local period
+ * 2 pi sqrt(mu / k(a_max)) is shorter than the small-amplitude one
+ * (0.25 of it at 100 m/s for 0.6 um silica on a flat). A contact whose
+ * local period gets fewer steps than below stops the run (SAND_EUNSTABLE)
+ * with a message naming the speed, the local period, its steps and the
+ * steps_per_period (or dt) that would resolve it. Chosen from the worst
+ * restitution error over 8 touch phases, 0.6 um silica on a flat, vs the
+ * reference solver (rtol 1e-10), against N = local period / dt:
+ *   Verlet  N  38     25     20.0   16.1   14.5   12.6   10.2   (spp 50)
+ *        |de| 2.4e-4 4.3e-4 1.2e-3 1.3e-3 1.7e-3 2.6e-3 4.3e-3
+ *   Euler   N  50.8   40.1   32.2   25.3   23.3   20.3          (spp 100)
+ *        |de| 2.2e-3 3.9e-3 7.1e-3 9.6e-3 1.04e-2 1.6e-2
+ * (Verlet with the exact work near touch, contact.c; Euler N 50.8-55 at
+ * spp 250: |de| <= 2.2e-3). The limits keep the worst |de| measured below
+ * 1.5e-3 (Verlet) and 4e-3 (Euler): well inside issue 4's 1 % rebound
+ * tolerance. The sign of de depends on the touch phase, so a fast impact
+ * (1 - e = 1.1e-6 at 100 m/s) may come out at e > 1 by up to ~1e-3. The
+ * pair floors above are the threshold's; at the Verlet floor (20) an
+ * impact faster than ~1.3 v_crit is stopped. */
+#define SAND_IMPACT_STEPS_MIN_VERLET 16.0
+#define SAND_IMPACT_STEPS_MIN_EULER 40.0
 /* allow = 1: accept any resolution >= 1 step per period (work-precision
- * studies, which measure the error themselves); 0 (default): the floors. */
+ * studies, which measure the error themselves); 0 (default): the floors
+ * and the fast-impact limit. */
 int sand_sim_set_allow_coarse(sand_sim *sim, int allow);
 /* Instability: the run stops with SAND_EUNSTABLE when total energy grows
  * by more than tol * scale above its start (default 0.1: Verlet's own

@@ -385,7 +385,9 @@ static int pairs_prepare(sand_sim *s)
     if (!(s->dt > 0 && isfinite(s->dt)))
         return sand_error(SAND_EINVAL, "no time step: add grains, or set dt");
     if (s->dt_set > 0) s->steps_per_period = Tmin / s->dt;
-    return resolution_check(s);
+    if ((rc = resolution_check(s))) return rc;
+    sim_impact_limits(s);
+    return SAND_OK;
 }
 
 int sim_forces(sand_sim *s)

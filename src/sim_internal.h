@@ -15,6 +15,8 @@ typedef struct sim_pairc {
     double U_touch;    /* JKR potential at touch, U(a_touch) */
     double c_damp;     /* damping constant [g/s] (0: damping off) */
     double E_hyst;     /* contact energy at break, V(a_break) */
+    double u2_fast;    /* squared relative normal speed at touch above which
+                          the impact is not resolved (impact.c; INFINITY: off) */
 } sim_pairc;
 
 /* One contact: the public view plus what the loop needs. */
@@ -156,6 +158,12 @@ int sim_neighbors_maybe_build(sand_sim *sim);
 
 /* integrate.c */
 int sim_integrate_step(sand_sim *sim);
+
+/* impact.c */
+void sim_impact_limits(sand_sim *sim);   /* u2_fast of every pair type (after dt) */
+/* Stop the run: contact c formed at relative normal speed u with the
+ * kinetic energy E_kin (after the asperity loss) beyond u2_fast. */
+int sim_impact_stop(const sand_sim *sim, const sim_contact *c, double u, double E_kin);
 
 /* sim.c */
 int sim_forces(sand_sim *sim);   /* clear + contacts + loads */

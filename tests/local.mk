@@ -11,15 +11,16 @@ TESTS += tests/test-material tests/test-jkr tests/test-plastic
 # Simulation tests (sim part) go below this line.
 SIM_TEST_LDADD = reference/libsandref.a $(TAP_LDADD) $(SUNDIALS_LIBS)
 check_PROGRAMS += tests/test-sim-pair tests/test-sim-chain tests/test-contact \
-	tests/test-sim-energy tests/test-sim-dt tests/test-sim-order
+	tests/test-sim-energy tests/test-sim-dt tests/test-sim-order tests/test-sim-impact
 tests_test_sim_dt_LDADD = $(TAP_LDADD)
+tests_test_sim_impact_LDADD = $(SIM_TEST_LDADD)
 tests_test_sim_order_LDADD = $(TAP_LDADD)
 tests_test_sim_pair_LDADD = $(SIM_TEST_LDADD)
 tests_test_sim_chain_LDADD = $(TAP_LDADD)
 tests_test_contact_LDADD = $(TAP_LDADD)
 tests_test_sim_energy_LDADD = $(TAP_LDADD)
 TESTS += tests/test-sim-pair tests/test-sim-chain tests/test-contact \
-	tests/test-sim-energy tests/test-sim-dt tests/test-sim-order
+	tests/test-sim-energy tests/test-sim-dt tests/test-sim-order tests/test-sim-impact
 
 # Builder tests go below this line.
 check_PROGRAMS += tests/test-build

@@ -3,6 +3,7 @@
 #include "config.h"
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "val.h"
 #include "val_closed.h"
@@ -117,6 +118,30 @@ static void ex_judge(val_ctx *c, const char *id, const char *what, double param,
     val_ex_row(c, id, what, param, unit, expected, got, tol, out, rc ? msg : "");
 }
 
+/* The ceiling a pure-JKR restitution may not pass: e <= 1 (the collision
+ * only loses E_hyst) plus the reference's own error in e, half its energy
+ * drift of ~1e-8 per collision at rtol 1e-10 (sandref.h): 1e-8 covers it. */
+#define EX_E_CEILING (1.0 + 1e-8)
+
+/* A pure-JKR restitution row: within 0.01 of the reference's e (issue 4:
+ * the rebound speed within 1 % of the impact speed), and never above
+ * EX_E_CEILING: a simulated e > 1 is energy gained, WRONG however close
+ * to e_ref it is (at 100 m/s e_ref = 1 - 1.1e-6: the old 0.01 alone
+ * passed e = 1.009). */
+static void ex_judge_e(val_ctx *c, const char *id, const char *what, double v_ms, double e_ref,
+                       const val_simcoll *sc, int rc)
+{
+    char w[256], msg[640];
+    snprintf(w, sizeof w, "%s (tolerance absolute; e <= 1 + 1e-8)", what);
+    if (!rc && sc->e > EX_E_CEILING) {
+        snprintf(msg, sizeof msg, "e - 1 = %.3g > 0: energy gained (the integrator's error exceeds the "
+                 "collision's loss 1 - e_ref = %.3g)", sc->e - 1, 1 - e_ref);
+        val_ex_row(c, id, w, v_ms, "m/s", e_ref, sc->e, EX_E_CEILING - 1, "WRONG", msg);
+        return;
+    }
+    ex_judge(c, id, w, v_ms, "m/s", e_ref, sc->e, e_ref > 0 ? 0.01 / e_ref : 0.01, rc, sc->msg);
+}
+
 static int case_extremes(val_ctx *c, val_row *r)
 {
     val_row_init(r, "extremes", "extreme radii, speeds, mass ratios, time steps and run lengths: none silently wrong", "1");
@@ -132,7 +157,10 @@ static int case_extremes(val_ctx *c, val_row *r)
         ex_judge(c, "radius", "pure-JKR v_crit on a flat, simulator vs reference", radii[i], "um",
                  vr / 100, vs / 100, 0.01, isfinite(vs) ? 0 : SAND_EINVAL, sand_errmsg());
     }
-    /* impact speeds: restitution (0 = stick) vs the reference */
+    /* impact speeds: restitution (0 = stick) vs the reference. At the
+     * default step a fast impact (100 m/s: 12.6 steps per local period at
+     * its maximum compression) is stopped by the simulator (impact.c); the
+     * next row reruns it at the steps_per_period its message asks for. */
     static const double speeds[] = {1e-3, 1e-2, 0.1, 1, 10, 100};
     sand_pair f06;
     silica(&f06, 0.6 * UM, SAND_FLAT);
@@ -140,8 +168,17 @@ static int case_extremes(val_ctx *c, val_row *r)
         double v = speeds[i] * 100, er = val_restitution_ref(&f06, 0, 0, 0, v);
         val_simcoll sc;
         int rc = val_sim_collide(&f06, &o, v, &sc);
-        ex_judge(c, "impact-speed", "restitution, 0.6 um on a flat, simulator vs reference (tolerance absolute)", speeds[i],
-                 "m/s", er, sc.e, er > 0 ? 0.01 / er : 0.01, rc, sc.msg);
+        ex_judge_e(c, "impact-speed", "restitution, 0.6 um on a flat, simulator vs reference", speeds[i], er, &sc, rc);
+        const char *ask = rc == SAND_EUNSTABLE ? strstr(sc.msg, "raise steps_per_period to >= ") : NULL;
+        if (ask) {
+            val_simopt q = o;
+            q.spp = strtod(ask + strlen("raise steps_per_period to >= "), NULL);
+            rc = val_sim_collide(&f06, &q, v, &sc);
+            char what[160];
+            snprintf(what, sizeof what, "restitution, 0.6 um on a flat, rerun at the %g steps_per_period the "
+                     "stop message asks for", q.spp);
+            ex_judge_e(c, "impact-speed-rerun", what, speeds[i], er, &sc, rc);
+        }
     }
     /* mass ratios: a free small grain on a free big grain */
     static const double ratios[] = {1e3, 1e5, 1e7};
@@ -182,7 +219,7 @@ static int case_extremes(val_ctx *c, val_row *r)
     snprintf(r->formula, sizeof r->formula, "number of extreme cases silently wrong (extremes.csv)");
     r->tol = 0;
     snprintf(r->tol_source, sizeof r->tol_source, "each row's own tolerance (extremes.csv): 1 %% for v_crit and periods, "
-             "0.01 in e, 1e-3 in energy");
+             "0.01 in e and e <= 1 + 1e-8 (pure JKR only loses energy), 1e-3 in energy");
     val_note(r, "%d rows, %d silently wrong", c->ex_rows - rows0, c->ex_wrong - wrong0);
     if (c->ex_wrong > wrong0) r->status = VAL_FAIL;
     return 0;

@@ -1,0 +1,84 @@
+/* impact.c — fast impacts: a contact that forms at high relative normal
+ * speed compresses far beyond delta0, where the JKR law is much stiffer
+ * than k_n and the local oscillation period much shorter than the one the
+ * time step was chosen from. Such a collision is stopped with a message
+ * (SAND_EUNSTABLE: the scene was valid, the run met a state it cannot
+ * resolve) instead of being integrated silently wrong.
+ *
+ * Criterion: the local period 2 pi sqrt(mu / k(a_max)) at the predicted
+ * maximum compression must get at least SAND_IMPACT_STEPS_MIN_* steps
+ * (sand.h; chosen from the table there). a_max is the pure-JKR energy
+ * balance V(a_max) = E_kin (sand_jkr_contact_energy, PD08 eq. 16 measured
+ * from touch), E_kin = mu u^2 / 2 of the relative normal velocity at touch
+ * less the asperity loss: an upper bound on the compression of a two-body
+ * impact (damping only lowers it). Both V(a) and k(a) = dF/d delta rise
+ * monotonically with a >= a0 (k = 4 F_c/delta0 * (3y^5 - 3y^2/2) /
+ * (6y^3 - 1), y = sqrt(a/a0), has d/dy > 0), so the criterion is a bound
+ * on the speed: u^2 <= u2_fast per pair type, computed once at prepare;
+ * a contact that forms costs one comparison, other steps nothing. */
+#include "config.h"
+#include <math.h>
+#include <stdio.h>
+#include "sim_internal.h"
+
+/* The minimum local steps of the simulation's integrator. */
+static double impact_steps_min(const sand_sim *s)
+{
+    return s->integ == SAND_INT_EULER ? SAND_IMPACT_STEPS_MIN_EULER : SAND_IMPACT_STEPS_MIN_VERLET;
+}
+
+/* The contact radius a >= a0 where the increasing function f(p, a)
+ * reaches target, by bisection to 1e-13 relative (monotone, so robust;
+ * called once per pair type, or once when a run is stopped). */
+static double radius_where(const sand_pair *p, double (*f)(const sand_pair *, double), double target)
+{
+    double lo = p->a0, hi = 2.0 * p->a0;
+    if (f(p, lo) >= target) return lo;
+    while (f(p, hi) < target && hi < 1e12 * p->a0) { lo = hi; hi *= 2.0; }
+    for (int it = 0; it < 200 && hi - lo > 1e-13 * hi; it++) {
+        double m = 0.5 * (lo + hi);
+        if (f(p, m) < target) lo = m; else hi = m;
+    }
+    return 0.5 * (lo + hi);
+}
+
+void sim_impact_limits(sand_sim *s)
+{
+    size_t n = (size_t)s->ntypes * s->ntypes + s->nw * (size_t)s->ntypes;
+    double steps = impact_steps_min(s);
+    for (size_t k = 0; k < n; k++) {
+        sim_pairc *pc = k < (size_t)s->ntypes * s->ntypes ? &s->pgg[k] : &s->pgw[k - (size_t)s->ntypes * s->ntypes];
+        if (s->allow_coarse || !(s->channels & SAND_CH_NORMAL)) { pc->u2_fast = INFINITY; continue; }
+        /* 2 pi sqrt(mu/k) >= steps dt  <=>  k <= mu (2 pi / (steps dt))^2 */
+        double w = 2.0 * M_PI / (steps * s->dt), k_max = pc->mu * w * w;
+        double a = radius_where(&pc->p, sand_jkr_stiffness, k_max);
+        double E = sand_jkr_contact_energy(&pc->p, a);
+        /* E <= 0: even a touch at rest is not resolved (dt at the floor
+         * with k(a at V = 0) > k_n): every new contact stops the run. */
+        pc->u2_fast = E > 0 ? 2.0 * E / pc->mu : 0.0;
+    }
+}
+
+int sim_impact_stop(const sand_sim *s, const sim_contact *c, double u, double E_kin)
+{
+    const sand_pair *p = &c->pc->p;
+    double steps = impact_steps_min(s);
+    double a = radius_where(p, sand_jkr_contact_energy, E_kin);
+    double k = sand_jkr_stiffness(p, a), T = 2.0 * M_PI * sqrt(c->pc->mu / k);
+    double got = T / s->dt;
+    char j[48], fix[128];
+    if (c->pub.j_is_wall) snprintf(j, sizeof j, "wall %zu", c->pub.j);
+    else snprintf(j, sizeof j, "grain %zu", c->pub.j);
+    if (s->dt_set > 0)
+        snprintf(fix, sizeof fix, "lower dt to <= %.4g s", T / steps);
+    else
+        snprintf(fix, sizeof fix, "raise steps_per_period to >= %.4g",
+                 ceil(s->steps_per_period * steps / got * 10.0) / 10.0);
+    return sand_error(SAND_EUNSTABLE,
+                      "grain %zu hit %s at %.4g m/s (t = %.4g s): compressed to a = %.3g a0, its local "
+                      "period is %.4g s (%.3g of the pair's small-amplitude period), %.3g steps of dt = %.4g s, "
+                      "below the %g that %s needs for it (rebound within 1 %%); %s, or allow it "
+                      "(sand_sim_set_allow_coarse; scene: time.allow_coarse)",
+                      c->pub.i, j, fabs(u) / 100.0, s->t, a / p->a0, T, T / p->period, got, s->dt, steps,
+                      s->integ == SAND_INT_EULER ? "symplectic Euler" : "velocity Verlet", fix);
+}
