@@ -33,8 +33,8 @@ def fig_vcrit(res, data, outdir):
     rows = read(os.path.join(res, "vcrit_size.csv"))
     r = [num(x["radius_um"]) for x in rows]
     fig, ax = plt.subplots(figsize=(6, 4.2))
-    ax.loglog(r, [num(x["vcrit_jkr_m_s"]) for x in rows], "s-", ms=3, label="JKR only (no asperities)")
-    ax.loglog(r, [num(x["vcrit_calibrated_m_s"]) for x in rows], "D-", ms=3, label="with calibrated asperities")
+    ax.loglog(r, [num(x["vcrit_jkr_m_s"]) for x in rows], "s-", ms=3, label="energy balance: JKR only")
+    ax.loglog(r, [num(x["vcrit_calibrated_m_s"]) for x in rows], "D-", ms=3, label="energy balance: calibrated asperities")
     ax.fill_between(r, [num(x["vcrit_minus_m_s"]) for x in rows], [num(x["vcrit_plus_m_s"]) for x in rows],
                     alpha=0.25, label="calibration 1 sigma")
     pts = [l for l in open(data) if l.strip() and not l.startswith("#")][1:]
@@ -42,6 +42,19 @@ def fig_vcrit(res, data, outdir):
         f = l.split(",")
         ax.errorbar(float(f[0]), float(f[1]), yerr=float(f[2]), fmt="^k", capsize=3)
     ax.plot([], [], "^k", label="Poppe et al. 2000")
+    # The reference solver's and the simulator's values at the radii the
+    # validation cases run (grain on a flat), over the energy-balance lines.
+    cases = read(os.path.join(res, "validation.csv"))
+    for col, mk, lab in [("reference", "o", "CVODE reference"), ("simulated", "x", "simulator")]:
+        xs, ys = [], []
+        for c in cases:
+            for prefix in ("vcrit-jkr-", "calib-vcrit-"):
+                if c["id"].startswith(prefix) and c["id"].endswith("um-flat" if prefix == "vcrit-jkr-" else "um"):
+                    rad = c["id"][len(prefix):].split("um")[0]
+                    if num(c[col]) == num(c[col]):
+                        xs.append(float(rad))
+                        ys.append(num(c[col]))
+        ax.plot(xs, ys, mk, ms=8, mfc="none", label=lab)
     ax.set_xlabel("grain radius [um] (on a flat silica target)")
     ax.set_ylabel("critical sticking velocity [m/s]")
     ax.legend(fontsize=8)
