@@ -35,8 +35,8 @@ int val_chain_run_thr(const char *mat, double r, size_t n, double disp,
     sand_grains_init(&g);
     int rc = sand_build_chain(&g, &m, r, n);
     sand_sim *s = rc ? NULL : sand_sim_alloc(&m);
-    double *x0 = calloc(n, sizeof *x0), *ta = calloc(n, sizeof *ta);
-    if (!s || !x0 || !ta) { rc = rc ? rc : SAND_ENOMEM; goto done; }
+    double *x0 = calloc(n, sizeof *x0), *ta = calloc(n, sizeof *ta), *up = calloc(n, sizeof *up);
+    if (!s || !x0 || !ta || !up) { rc = rc ? rc : SAND_ENOMEM; goto done; }
     sand_pair p;
     sand_pair_init(&p, &m, r, r);
     double D = disp * p.delta0;
@@ -67,10 +67,11 @@ int val_chain_run_thr(const char *mat, double r, size_t n, double disp,
         for (size_t i = arrived; i < n; i++) {
             double u = fabs(sand_sim_grain(s, i)->x[0] - x0[i]);
             if (u > thr * D && isnan(ta[i])) {
-                /* linear interpolation within the step */
-                ta[i] = t - dt * 0.5;
+                /* the crossing, interpolated linearly within the step */
+                ta[i] = t - dt * (u - thr * D) / (u - up[i]);
                 if (i == arrived) while (arrived < n && !isnan(ta[arrived])) arrived++;
             }
+            up[i] = u;
         }
         if (pulse && t >= next) {
             for (size_t i = 0; i < n; i++)
@@ -95,6 +96,7 @@ int val_chain_run_thr(const char *mat, double r, size_t n, double disp,
 done:
     if (rc) snprintf(out->msg, sizeof out->msg, "%s", sand_errmsg());
     free(x0);
+    free(up);
     free(ta);
     sand_sim_free(s);
     sand_grains_free(&g);
