@@ -8,16 +8,16 @@
 #include <string.h>
 #include "sim_internal.h"
 
-static int grow(void **p, size_t *cap, size_t need, size_t size)
+/* A neighbour list's two parallel arrays (partner index, contact index)
+ * share one capacity. */
+static int list_grow(size_t **idx, long **con, size_t *cap, size_t need)
 {
     if (need <= *cap) return SAND_OK;
-    size_t nc = *cap ? *cap : 64;
-    while (nc < need) nc *= 2;
-    void *q = realloc(*p, nc * size);
-    if (!q) return sand_error(SAND_ENOMEM, "out of memory (%zu x %zu bytes)", nc, size);
-    *p = q;
-    *cap = nc;
-    return SAND_OK;
+    size_t c1 = *cap, c2 = *cap;
+    int rc = sim_grow((void **)idx, &c1, need, sizeof **idx);
+    if (!rc) rc = sim_grow((void **)con, &c2, need, sizeof **con);
+    if (!rc) *cap = c1;
+    return rc;
 }
 
 /* Spread the low 21 bits of x to every third bit (Morton interleave). */
@@ -30,6 +30,17 @@ static inline uint64_t spread3(uint64_t x)
     x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
     x = (x | x << 2) & 0x1249249249249249ULL;
     return x;
+}
+
+/* The cell of point x in the grid of cells of width h from lo (the last
+ * cell along each axis takes the box's far edge). */
+static inline void cell_of_point(const double x[3], const double lo[3], double h,
+                                 const size_t nx[3], size_t c3[3])
+{
+    for (int k = 0; k < 3; k++) {
+        size_t ck = (size_t)((x[k] - lo[k]) / h);
+        c3[k] = ck < nx[k] ? ck : nx[k] - 1;
+    }
 }
 
 /* (key, index) pairs, sorted by key then index: a deterministic order. */
@@ -63,11 +74,8 @@ static int grains_reorder(sand_sim *sim, const double lo[3], double h, const siz
     uint64_t *key = sim->sort_key;
     int sorted = 1;
     for (size_t i = 0; i < n; i++) {
-        uint64_t c3[3];
-        for (int k = 0; k < 3; k++) {
-            size_t ck = (size_t)((sim->g[i].x[k] - lo[k]) / h);
-            c3[k] = ck < nx[k] ? ck : nx[k] - 1;
-        }
+        size_t c3[3];
+        cell_of_point(sim->g[i].x, lo, h, nx, c3);
         key[2 * i] = spread3(c3[0]) | spread3(c3[1]) << 1 | spread3(c3[2]) << 2;
         key[2 * i + 1] = i;
         if (i > 0 && key[2 * i] < key[2 * i - 2]) sorted = 0;
@@ -179,18 +187,15 @@ int sim_neighbors_build(sand_sim *sim)
     }
     if ((rc = grains_reorder(sim, lo, h, nx))) return rc;
     size_t ncell = nx[0] * nx[1] * nx[2];
-    if ((rc = grow((void **)&sim->cell_head, &sim->ncell_cap, ncell, sizeof(size_t)))) return rc;
-    if ((rc = grow((void **)&sim->cell_next, &sim->cell_next_cap, n + 1, sizeof(size_t)))) return rc;
-    if ((rc = grow((void **)&sim->cell_of, &sim->cell_of_cap, n + 1, sizeof(size_t)))) return rc;
+    if ((rc = sim_grow((void **)&sim->cell_head, &sim->ncell_cap, ncell, sizeof(size_t)))) return rc;
+    if ((rc = sim_grow((void **)&sim->cell_next, &sim->cell_next_cap, n + 1, sizeof(size_t)))) return rc;
+    if ((rc = sim_grow((void **)&sim->cell_of, &sim->cell_of_cap, n + 1, sizeof(size_t)))) return rc;
     size_t *cell_of = sim->cell_of;
     const size_t NONE = (size_t)-1;
     for (size_t c = 0; c < ncell; c++) sim->cell_head[c] = NONE;
     for (size_t i = n; i-- > 0;) {
         size_t c3[3];
-        for (int k = 0; k < 3; k++) {
-            size_t ck = (size_t)((sim->g[i].x[k] - lo[k]) / h);
-            c3[k] = ck < nx[k] ? ck : nx[k] - 1;
-        }
+        cell_of_point(sim->g[i].x, lo, h, nx, c3);
         size_t c = (c3[2] * nx[1] + c3[1]) * nx[0] + c3[0];
         cell_of[i] = c;
         sim->cell_next[i] = sim->cell_head[c];
@@ -220,13 +225,7 @@ int sim_neighbors_build(sand_sim *sim)
                                d2 = gj->x[2] - gi->x[2];
                         double cut = gi->r + gj->r + sim->skin;
                         if (d0 * d0 + d1 * d1 + d2 * d2 > cut * cut) continue;
-                        if (m >= sim->nb_cap) {
-                            size_t cap = sim->nb_cap, cap2 = sim->nb_cap;
-                            if ((rc = grow((void **)&sim->nb_j, &cap, m + 1, sizeof *sim->nb_j)) ||
-                                (rc = grow((void **)&sim->nb_c, &cap2, m + 1, sizeof *sim->nb_c)))
-                                return rc;
-                            sim->nb_cap = cap;
-                        }
+                        if ((rc = list_grow(&sim->nb_j, &sim->nb_c, &sim->nb_cap, m + 1))) return rc;
                         sim->nb_j[m] = j;
                         sim->nb_c[m] = -1;
                         m++;
@@ -247,13 +246,7 @@ int sim_neighbors_build(sand_sim *sim)
             double d0 = wl->x[0] - gi->x[0], d1 = wl->x[1] - gi->x[1], d2 = wl->x[2] - gi->x[2];
             double cut = gi->r + wl->r + sim->skin;
             if (d0 * d0 + d1 * d1 + d2 * d2 > cut * cut) continue;
-            if (mw >= sim->wnb_cap) {
-                size_t cap = sim->wnb_cap, cap2 = sim->wnb_cap;
-                if ((rc = grow((void **)&sim->wnb_i, &cap, mw + 1, sizeof *sim->wnb_i)) ||
-                    (rc = grow((void **)&sim->wnb_c, &cap2, mw + 1, sizeof *sim->wnb_c)))
-                    return rc;
-                sim->wnb_cap = cap;
-            }
+            if ((rc = list_grow(&sim->wnb_i, &sim->wnb_c, &sim->wnb_cap, mw + 1))) return rc;
             sim->wnb_i[mw] = i;
             sim->wnb_c[mw] = -1;
             mw++;

@@ -48,23 +48,11 @@ void sim_rotation(double A[9], const double w[3], double dt)
     A[6] = s * (b2 * b0 - b1); A[7] = s * (b2 * b1 + b0); A[8] = s * (b2 * b2 - bb);
 }
 
-static int grow(void **p, size_t *cap, size_t need, size_t size)
-{
-    if (need <= *cap) return SAND_OK;
-    size_t nc = *cap ? *cap : 64;
-    while (nc < need) nc *= 2;
-    void *q = realloc(*p, nc * size);
-    if (!q) return sand_error(SAND_ENOMEM, "out of memory (%zu x %zu bytes)", nc, size);
-    *p = q;
-    *cap = nc;
-    return SAND_OK;
-}
-
 int sim_event_push(sand_sim *sim, sand_event_kind kind, size_t i, size_t j,
                    int j_is_wall, double energy)
 {
     if (!(sim->ev_mask & (1u << kind))) return SAND_OK;
-    int rc = grow((void **)&sim->ev, &sim->capev, sim->nev + 1, sizeof *sim->ev);
+    int rc = sim_grow((void **)&sim->ev, &sim->capev, sim->nev + 1, sizeof *sim->ev);
     if (rc) return rc;
     /* events name the grains by the indices the user knows */
     sim->ev[sim->nev++] = (sand_event){kind, sim->t, sim->step, sim->id[i],
@@ -72,9 +60,22 @@ int sim_event_push(sand_sim *sim, sand_event_kind kind, size_t i, size_t j,
     return SAND_OK;
 }
 
+/* A velocity correction of contact c's relative normal motion; sign: the
+ * direction of motion (-1 approaching, +1 separating) if it is at rest. */
+static sim_fix fix_of(const sim_contact *c, double sign)
+{
+    sim_fix f = {0};
+    f.i = c->i; f.j = c->j; f.j_is_wall = c->pub.j_is_wall;
+    memcpy(f.n, c->pub.n, sizeof f.n);
+    f.mu = c->pc->mu;
+    f.pc = c->pc;
+    f.sign = sign;
+    return f;
+}
+
 static int fix_push(sand_sim *sim, const sim_fix *f)
 {
-    int rc = grow((void **)&sim->fix, &sim->capfix, sim->nfix + 1, sizeof *sim->fix);
+    int rc = sim_grow((void **)&sim->fix, &sim->capfix, sim->nfix + 1, sizeof *sim->fix);
     if (rc) return rc;
     sim->fix[sim->nfix++] = *f;
     return SAND_OK;
@@ -405,7 +406,7 @@ static const sim_pairc *pair_of(const sand_sim *sim, size_t i, size_t j, int wal
 static sim_contact *contact_new(sand_sim *sim, size_t i, size_t j, int wall, long nb,
                                 const double n[3], double delta)
 {
-    if (grow((void **)&sim->c, &sim->capc, sim->nc + 1, sizeof *sim->c)) return NULL;
+    if (sim_grow((void **)&sim->c, &sim->capc, sim->nc + 1, sizeof *sim->c)) return NULL;
     size_t k = sim->nc++;
     sim_contact *c = &sim->c[k];
     memset(c, 0, sizeof *c);
@@ -467,12 +468,7 @@ static int contact_form(sand_sim *sim, size_t i, size_t j, int wall, long nb,
     work_weights(sim, &w0, &w1);
     /* The damping force acted over the second part of the step only. */
     sim->e.diss_damping += w1 * c->Fd * (delta - delta_prev);
-    sim_fix f = {0};
-    f.i = c->i; f.j = c->j; f.j_is_wall = wall;
-    memcpy(f.n, c->pub.n, sizeof f.n);
-    f.mu = c->pc->mu;
-    f.pc = c->pc;
-    f.sign = -1.0;
+    sim_fix f = fix_of(c, -1.0);
     /* Exact work from touch to delta is -V(delta); the integrator's is
      * -w1 F (delta - delta_prev). */
     f.dE = (sim->channels & SAND_CH_NORMAL)
@@ -537,12 +533,7 @@ static int contact_break(sand_sim *sim, size_t k, double delta, const double n[3
     int rc = sim_event_push(sim, SAND_EV_BROKEN, c->i, c->j, q->j_is_wall, lost);
     if (rc) return rc;
     if (sim->channels & SAND_CH_NORMAL) {
-        sim_fix f = {0};
-        f.i = c->i; f.j = c->j; f.j_is_wall = q->j_is_wall;
-        memcpy(f.n, q->n, sizeof f.n);
-        f.mu = c->pc->mu;
-        f.pc = c->pc;
-        f.sign = 1.0;
+        sim_fix f = fix_of(c, 1.0);
         /* V at the last evaluation (the contact radius is still its) */
         f.dE = (sim_contact_energy(c) - c->pc->E_hyst) + w0 * c->Fn_prev * (delta - c->delta_prev);
         rc = fix_push(sim, &f);
@@ -560,6 +551,33 @@ static inline void damping_account(sand_sim *sim, sim_contact *c, double Fd_prev
     work_weights(sim, &w0, &w1);
     sim->e.diss_damping += (w0 * Fd_prev + w1 * Fd) * (delta - delta_prev);
     (void)c;
+}
+
+/* Open neighbour-list entries that now overlap become contacts: during
+ * the run by contact_form (event, energy fixes, fast-impact check), at
+ * t = 0 (initial) silently. Grain pairs first, then grain-wall pairs. */
+static int contacts_scan(sand_sim *sim, int initial)
+{
+    for (size_t i = 0, w = 0; i < sim->n || w < sim->nw;) {
+        int wall = i >= sim->n;
+        size_t e0 = wall ? sim->wnb_start[w] : sim->nb_start[i];
+        size_t e1 = wall ? sim->wnb_start[w + 1] : sim->nb_start[i + 1];
+        for (size_t e = e0; e < e1; e++) {
+            if ((wall ? sim->wnb_c[e] : sim->nb_c[e]) >= 0) continue;
+            size_t a = wall ? sim->wnb_i[e] : i, b = wall ? w : sim->nb_j[e];
+            double L, n[3];
+            double delta = pair_geometry(sim, a, b, wall, n, &L);
+            if (delta < 0) continue;
+            if (initial) {
+                if (!contact_new(sim, a, b, wall, (long)e, n, delta)) return SAND_ENOMEM;
+            } else {
+                int rc = contact_form(sim, a, b, wall, (long)e, n, delta, L);
+                if (rc) return rc;
+            }
+        }
+        if (wall) w++; else i++;
+    }
+    return SAND_OK;
 }
 
 int sim_contacts_update(sand_sim *sim)
@@ -603,65 +621,20 @@ int sim_contacts_update(sand_sim *sim)
         if (near_touch) {
             double w0, w1;
             work_weights(sim, &w0, &w1);
-            sim_fix f = {0};
-            f.i = c->i; f.j = c->j; f.j_is_wall = q->j_is_wall;
-            memcpy(f.n, q->n, sizeof f.n);
-            f.mu = c->pc->mu;
-            f.pc = c->pc;
-            f.sign = delta > delta_prev ? -1.0 : 1.0;
+            sim_fix f = fix_of(c, delta > delta_prev ? -1.0 : 1.0);
             f.dE = (V_prev - sim_contact_energy(c)) + (w0 * Fn_prev + w1 * c->Fn_prev) * (delta - delta_prev);
             if ((rc = fix_push(sim, &f))) return rc;
         }
         k++;
     }
-    /* New grain-grain contacts from the neighbour list. */
-    for (size_t i = 0; i < sim->n; i++) {
-        for (size_t e = sim->nb_start[i]; e < sim->nb_start[i + 1]; e++) {
-            if (sim->nb_c[e] >= 0) continue;
-            size_t j = sim->nb_j[e];
-            double L, n[3];
-            double delta = pair_geometry(sim, i, j, 0, n, &L);
-            if (delta < 0) continue;
-            rc = contact_form(sim, i, j, 0, (long)e, n, delta, L);
-            if (rc) return rc;
-        }
-    }
-    /* New grain-wall contacts. */
-    for (size_t w = 0; w < sim->nw; w++) {
-        for (size_t e = sim->wnb_start[w]; e < sim->wnb_start[w + 1]; e++) {
-            if (sim->wnb_c[e] >= 0) continue;
-            size_t i = sim->wnb_i[e];
-            double L, n[3];
-            double delta = pair_geometry(sim, i, w, 1, n, &L);
-            if (delta < 0) continue;
-            rc = contact_form(sim, i, w, 1, (long)e, n, delta, L);
-            if (rc) return rc;
-        }
-    }
-    return SAND_OK;
+    return contacts_scan(sim, 0);
 }
 
 int sim_contacts_initial(sand_sim *sim)
 {
     /* Contacts present at t = 0 form silently: no loss, no event. */
     sim->nc = 0;
-    for (size_t i = 0; i < sim->n; i++) {
-        for (size_t e = sim->nb_start[i]; e < sim->nb_start[i + 1]; e++) {
-            double L, n[3];
-            double delta = pair_geometry(sim, i, sim->nb_j[e], 0, n, &L);
-            if (delta < 0) continue;
-            if (!contact_new(sim, i, sim->nb_j[e], 0, (long)e, n, delta)) return SAND_ENOMEM;
-        }
-    }
-    for (size_t w = 0; w < sim->nw; w++) {
-        for (size_t e = sim->wnb_start[w]; e < sim->wnb_start[w + 1]; e++) {
-            double L, n[3];
-            double delta = pair_geometry(sim, sim->wnb_i[e], w, 1, n, &L);
-            if (delta < 0) continue;
-            if (!contact_new(sim, sim->wnb_i[e], w, 1, (long)e, n, delta)) return SAND_ENOMEM;
-        }
-    }
-    return SAND_OK;
+    return contacts_scan(sim, 1);
 }
 
 /* Change the relative normal velocity of a pair so that the kinetic

@@ -7,7 +7,9 @@
 #include <string.h>
 #include "sim_internal.h"
 
-static int grow(void **p, size_t *cap, size_t need, size_t size)
+/* Grow *p (capacity *cap elements of `size` bytes) to hold `need`:
+ * doubling from 64, so appends cost O(1) amortised. */
+int sim_grow(void **p, size_t *cap, size_t need, size_t size)
 {
     if (need <= *cap) return SAND_OK;
     size_t nc = *cap ? *cap : 64;
@@ -84,7 +86,7 @@ long sand_sim_add_grain(sand_sim *s, const double x[3], const double v[3],
         s->type_r[type] = r;
     }
     size_t cap0 = s->cap;
-    if (grow((void **)&s->g, &s->cap, s->n + 1, sizeof *s->g)) return -SAND_ENOMEM;
+    if (sim_grow((void **)&s->g, &s->cap, s->n + 1, sizeof *s->g)) return -SAND_ENOMEM;
     if (s->cap != cap0) {
         /* the index maps follow the grains' capacity */
         size_t *a = realloc(s->id, s->cap * sizeof *a);
@@ -124,7 +126,7 @@ long sand_sim_add_wall(sand_sim *s, const double x[3], const double v[3], double
         return -sand_error(SAND_EINVAL, "wall %zu: position and velocity must be finite", s->nw);
     if (!(r > 0 && isfinite(r)))
         return -sand_error(SAND_EINVAL, "wall %zu: radius must be > 0 cm and finite (got %g)", s->nw, r);
-    if (grow((void **)&s->w, &s->capw, s->nw + 1, sizeof *s->w)) return -SAND_ENOMEM;
+    if (sim_grow((void **)&s->w, &s->capw, s->nw + 1, sizeof *s->w)) return -SAND_ENOMEM;
     sand_wall *wl = &s->w[s->nw];
     memset(wl, 0, sizeof *wl);
     for (int k = 0; k < 3; k++) {
@@ -241,8 +243,8 @@ int sand_sim_add_observer(sand_sim *s, unsigned mask, sand_observer_fn fn, void 
 {
     if (!fn) return sand_error(SAND_EINVAL, "observer: no function");
     size_t cap = s->nobs;
-    if (grow((void **)&s->obs, &cap, s->nobs + 1, sizeof *s->obs)) return SAND_ENOMEM;
-    /* grow() keeps no capacity here: realloc to exactly nobs + 1 entries */
+    if (sim_grow((void **)&s->obs, &cap, s->nobs + 1, sizeof *s->obs)) return SAND_ENOMEM;
+    /* sim_grow() keeps no capacity here: realloc to exactly nobs + 1 entries */
     s->obs[s->nobs++] = (sim_observer){mask & SAND_EV_MASK_ALL & ~(1u << SAND_EV_SAMPLE),
                                        fn, ctx, 0.0, 0.0};
     s->ev_mask |= mask & ~(1u << SAND_EV_SAMPLE);
@@ -255,7 +257,7 @@ int sand_sim_add_sampler(sand_sim *s, double interval, sand_observer_fn fn, void
     if (!(interval >= 0 && isfinite(interval)))
         return sand_error(SAND_EINVAL, "sampler interval must be >= 0 s (got %g)", interval);
     size_t cap = s->nobs;
-    if (grow((void **)&s->obs, &cap, s->nobs + 1, sizeof *s->obs)) return SAND_ENOMEM;
+    if (sim_grow((void **)&s->obs, &cap, s->nobs + 1, sizeof *s->obs)) return SAND_ENOMEM;
     /* interval 0: every step */
     s->obs[s->nobs++] = (sim_observer){1u << SAND_EV_SAMPLE, fn, ctx,
                                        interval > 0 ? interval : -1.0, s->t};

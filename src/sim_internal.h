@@ -166,6 +166,7 @@ void sim_impact_limits(sand_sim *sim);   /* u2_fast of every pair type (after dt
 int sim_impact_stop(const sand_sim *sim, const sim_contact *c, double u, double E_kin);
 
 /* sim.c */
+int sim_grow(void **p, size_t *cap, size_t need, size_t size);  /* amortised append */
 int sim_forces(sand_sim *sim);   /* clear + contacts + loads */
 void sim_kinetic(const sand_sim *sim, double *kt, double *kr);
 
