@@ -119,9 +119,12 @@ static void ex_judge(val_ctx *c, const char *id, const char *what, double param,
 }
 
 /* The ceiling a pure-JKR restitution may not pass: e <= 1 (the collision
- * only loses E_hyst) plus the reference's own error in e, half its energy
- * drift of ~1e-8 per collision at rtol 1e-10 (sandref.h): 1e-8 covers it. */
-#define EX_E_CEILING (1.0 + 1e-8)
+ * only loses E_hyst) plus the simulator's own error in e where the engine
+ * lets an impact run (>= SAND_IMPACT_STEPS_MIN_VERLET steps of the local
+ * period): measured worst |e_sim - e_ref| over 8 touch phases 1.3e-3
+ * (table in sand.h), rounded up to 2e-3. A bound tighter than the
+ * integrator's error would pass or fail by the luck of the touch phase. */
+#define EX_E_CEILING (1.0 + 2e-3)
 
 /* A pure-JKR restitution row: within 0.01 of the reference's e (issue 4:
  * the rebound speed within 1 % of the impact speed), and never above
@@ -132,7 +135,7 @@ static void ex_judge_e(val_ctx *c, const char *id, const char *what, double v_ms
                        const val_simcoll *sc, int rc)
 {
     char w[256], msg[640];
-    snprintf(w, sizeof w, "%s (tolerance absolute; e <= 1 + 1e-8)", what);
+    snprintf(w, sizeof w, "%s (tolerance absolute; e <= 1 + 2e-3)", what);
     if (!rc && sc->e > EX_E_CEILING) {
         snprintf(msg, sizeof msg, "e - 1 = %.3g > 0: energy gained (the integrator's error exceeds the "
                  "collision's loss 1 - e_ref = %.3g)", sc->e - 1, 1 - e_ref);
@@ -219,7 +222,7 @@ static int case_extremes(val_ctx *c, val_row *r)
     snprintf(r->formula, sizeof r->formula, "number of extreme cases silently wrong (extremes.csv)");
     r->tol = 0;
     snprintf(r->tol_source, sizeof r->tol_source, "each row's own tolerance (extremes.csv): 1 %% for v_crit and periods, "
-             "0.01 in e and e <= 1 + 1e-8 (pure JKR only loses energy), 1e-3 in energy");
+             "0.01 in e and e <= 1 + 2e-3 (pure JKR only loses energy; 2e-3: the measured error in e at the engine's fast-impact floor), 1e-3 in energy");
     val_note(r, "%d rows, %d silently wrong", c->ex_rows - rows0, c->ex_wrong - wrong0);
     if (c->ex_wrong > wrong0) r->status = VAL_FAIL;
     return 0;
