@@ -12,15 +12,7 @@
 #include <math.h>
 #include "sandref.h"
 #include "tap.h"
-
-static sand_pair pair_of(double r1, double r2)
-{
-    sand_material m;
-    sand_material_preset("silica", &m);
-    sand_pair p;
-    sand_pair_init(&p, &m, r1, r2);
-    return p;
-}
+#include "test-ref-indep.h"
 
 int main(void)
 {

@@ -20,6 +20,16 @@ typedef struct indep {
     double x_max;
 } indep;
 
+/* The silica pair of radii r1, r2 (r2 = SAND_FLAT for a flat). */
+IND_UNUSED static sand_pair pair_of(double r1, double r2)
+{
+    sand_material m;
+    sand_material_preset("silica", &m);
+    sand_pair p;
+    sand_pair_init(&p, &m, r1, r2);
+    return p;
+}
+
 IND_UNUSED static void indep_init(indep *q, const sand_pair *p)
 {
     q->a0 = p->a0; q->R = p->R; q->Fc = p->Fc; q->mu = p->mu;

@@ -8,15 +8,6 @@
 #include "tap.h"
 #include "test-ref-indep.h"
 
-static sand_pair pair_of(double r1, double r2)
-{
-    sand_material m;
-    sand_material_preset("silica", &m);
-    sand_pair p;
-    sand_pair_init(&p, &m, r1, r2);
-    return p;
-}
-
 static double ref_vcrit(const sand_pair *p, double damp_c, double h_asp)
 {
     sandref_config c;
