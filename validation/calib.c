@@ -62,11 +62,17 @@ int calib_load(const char *path, calib_point **pts, size_t *n)
         int nf = split(s, fld, 7);
         if (!header) {
             for (int i = 0; i < 6; i++)
-                if (nf != 6 || strcmp(fld[i < nf ? i : 0], cols[i]) != 0) {
-                    rc = sand_error(SAND_EINVAL, "%s:%d: header must be "
-                                    "radius_um,v_crit_m_s,sigma_m_s,target,material,source", path, line);
+                if (i >= nf || strcmp(fld[i], cols[i]) != 0) {
+                    rc = sand_error(SAND_EINVAL, "%s:%d: column %d: expected '%s', got '%s' (header must be "
+                                    "radius_um,v_crit_m_s,sigma_m_s,target,material,source)", path, line,
+                                    i + 1, cols[i], i < nf ? fld[i] : "");
                     goto done;
                 }
+            if (nf != 6) {
+                rc = sand_error(SAND_EINVAL, "%s:%d: column 7: unexpected '%s' (header must be "
+                                "radius_um,v_crit_m_s,sigma_m_s,target,material,source)", path, line, fld[6]);
+                goto done;
+            }
             header = 1;
             continue;
         }
@@ -194,6 +200,33 @@ static int fit_f(const gsl_vector *x, void *arg, gsl_vector *f)
     return GSL_SUCCESS;
 }
 
+/* d residual / d x by central differences with an absolute step in x = ln h
+ * (truncation ~1e-10, the v_crit root noise 1e-14 / 1e-5 ~ 1e-9). GSL's
+ * own forward difference steps by sqrt(eps) |x|: near x = 0 (where a fit
+ * started at x = 0 from the exact root ended) h = h_scale exp(x) did not
+ * change and the Jacobian, so sigma_h, came out 0. */
+static int fit_df(const gsl_vector *x, void *arg, gsl_matrix *J)
+{
+    struct fit_arg *q = arg;
+    const double e = 1e-5;
+    gsl_vector *xp = gsl_vector_alloc(1), *fp = gsl_vector_alloc(q->n), *fm = gsl_vector_alloc(q->n);
+    int rc = xp && fp && fm ? GSL_SUCCESS : GSL_ENOMEM;
+    if (!rc) {
+        gsl_vector_set(xp, 0, gsl_vector_get(x, 0) + e);
+        rc = fit_f(xp, arg, fp);
+    }
+    if (!rc) {
+        gsl_vector_set(xp, 0, gsl_vector_get(x, 0) - e);
+        rc = fit_f(xp, arg, fm);
+    }
+    for (size_t i = 0; !rc && i < q->n; i++)
+        gsl_matrix_set(J, i, 0, (gsl_vector_get(fp, i) - gsl_vector_get(fm, i)) / (2 * e));
+    if (xp) gsl_vector_free(xp);
+    if (fp) gsl_vector_free(fp);
+    if (fm) gsl_vector_free(fm);
+    return rc;
+}
+
 int calib_fit_lsq(const calib_point *pts, size_t n, double Y, calib_fit *fit)
 {
     if (n < 1)
@@ -205,21 +238,38 @@ int calib_fit_lsq(const calib_point *pts, size_t n, double Y, calib_fit *fit)
     double h0;
     int rc = calib_root(&pts[best], Y, &h0);
     if (rc) return rc;
-    struct fit_arg q = {pts, n, Y, h0, 0};
+    /* x = 1 at the start (h = h0): GSL's step test |dx| <= xtol (|x| + xtol)
+     * is relative, and cannot pass at x = 0 when the start is already the
+     * answer (one point, or exact data). */
+    struct fit_arg q = {pts, n, Y, h0 * exp(-1.0), 0};
     gsl_multifit_nlinear_fdf fdf = {0};
     fdf.f = fit_f;
+    fdf.df = fit_df;
     fdf.n = n;
     fdf.p = 1;
     fdf.params = &q;
     gsl_multifit_nlinear_parameters par = gsl_multifit_nlinear_default_parameters();
     gsl_multifit_nlinear_workspace *w =
         gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, n, 1);
-    gsl_vector *x = gsl_vector_calloc(1);
+    gsl_vector *x = gsl_vector_alloc(1);
+    gsl_vector_set(x, 0, 1.0);
     gsl_error_handler_t *old = gsl_set_error_handler_off();
     gsl_multifit_nlinear_init(x, &fdf, w);
     int info;
     int status = gsl_multifit_nlinear_driver(200, 1e-12, 1e-12, 1e-12, NULL, NULL, &info, w);
     gsl_set_error_handler(old);
+    if (status == GSL_EMAXITER && info == GSL_ENOPROG && gsl_multifit_nlinear_niter(w) <= 1) {
+        /* No step lowered chi^2 from the start (one point, or exact data):
+         * a minimum if the Gauss-Newton step there, J^T f / J^T J, is nil. */
+        gsl_matrix *J = gsl_multifit_nlinear_jac(w);
+        gsl_vector *res = gsl_multifit_nlinear_residual(w);
+        double g = 0, jj = 0;
+        for (size_t i = 0; i < n; i++) {
+            g += gsl_matrix_get(J, i, 0) * gsl_vector_get(res, i);
+            jj += gsl_matrix_get(J, i, 0) * gsl_matrix_get(J, i, 0);
+        }
+        if (jj > 0 && fabs(g) <= 1e-10 * jj) status = GSL_SUCCESS;
+    }
     if (q.rc || status) {
         rc = q.rc ? q.rc : sand_error(SAND_ENOCONV, "least-squares fit failed: %s", gsl_strerror(status));
     } else {
@@ -230,7 +280,7 @@ int calib_fit_lsq(const calib_point *pts, size_t n, double Y, calib_fit *fit)
         gsl_multifit_nlinear_covar(J, 0.0, C);
         double chi2;
         gsl_blas_ddot(res, res, &chi2);
-        fit->h = h0 * exp(xs);
+        fit->h = q.h_scale * exp(xs);
         /* d h / d x = h: linear propagation of the 1-parameter covariance. */
         fit->sigma_h = fit->h * sqrt(gsl_matrix_get(C, 0, 0));
         fit->chi2 = chi2;

@@ -37,3 +37,11 @@ clean-results:
 # make check: the quick subset, through the TAP driver.
 TESTS += tests/test-val-quick.sh
 EXTRA_DIST += tests/test-val-quick.sh
+
+# The calibration in a closed loop, and sand-calibrate's input errors.
+check_PROGRAMS += tests/test-val-calibrate
+tests_test_val_calibrate_SOURCES = tests/test-val-calibrate.c
+tests_test_val_calibrate_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/validation
+tests_test_val_calibrate_LDADD = validation/libval.a src/libsand.a $(GSL_LIBS) -lm
+TESTS += tests/test-val-calibrate tests/test-val-calibrate.sh
+EXTRA_DIST += tests/test-val-calibrate.sh

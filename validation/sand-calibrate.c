@@ -15,13 +15,14 @@
 static void usage(FILE *f)
 {
     fprintf(f,
-        "usage: sand-calibrate [--data FILE] [--yield PA] [--root N] [--r-asp NM]\n"
+        "usage: sand-calibrate [--data FILE] [--yield Y] [--root N] [--r-asp NM]\n"
         "Fit h_asp, the asperity volume deformed per unit contact area [cm], so that\n"
         "the model's critical sticking velocity (JKR make/break energy plus the\n"
         "asperity loss at first contact, PD08 eqs. 7-10) matches measurements.\n"
         "  --data FILE   measurements CSV: radius_um,v_crit_m_s,sigma_m_s,target,material,source\n"
         "                (default %s)\n"
-        "  --yield PA    yield strength [Pa] (default: the material preset's; silica 104 MPa)\n"
+        "  --yield Y     yield strength [dyn/cm^2, cgs like the rest of sand; 1 MPa = 1e7]\n"
+        "                (default: the material preset's; silica 1.04e9 = 104 MPa)\n"
         "  --root N      only solve v_crit(h) = v for measurement N (1-based), no fit\n"
         "  --r-asp NM    radius of hemispherical asperities for the area fraction [nm] (default 1)\n"
         "  --help        this text\n", SAND_CALIB_DATA);
@@ -48,7 +49,7 @@ int main(int argc, char **argv)
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(a, "--help") == 0) { usage(stdout); return 0; }
         else if (strcmp(a, "--data") == 0 && v) { data = v; i++; }
-        else if (strcmp(a, "--yield") == 0) { if (parse_pos(a, v, &x)) return 2; Y = 10 * x; i++; }
+        else if (strcmp(a, "--yield") == 0) { if (parse_pos(a, v, &x)) return 2; Y = x; i++; }
         else if (strcmp(a, "--r-asp") == 0) { if (parse_pos(a, v, &x)) return 2; r_asp = 1e-7 * x; i++; }
         else if (strcmp(a, "--root") == 0) {
             if (parse_pos(a, v, &x) || x != floor(x)) {
@@ -78,7 +79,7 @@ int main(int argc, char **argv)
         }
     if (isnan(Y)) Y = m.yield;
     if (!(Y > 0)) {
-        fprintf(stderr, "sand-calibrate: material %s has no yield strength: give --yield PA\n", m.name);
+        fprintf(stderr, "sand-calibrate: material %s has no yield strength: give --yield Y [dyn/cm^2]\n", m.name);
         free(pts);
         return 2;
     }
@@ -88,8 +89,8 @@ int main(int argc, char **argv)
         return 2;
     }
     printf("# sand-calibrate %s: %zu measurements from %s\n", sand_version(), n, data);
-    printf("# material %s, yield strength Y = %.4g MPa, model: PD08 eqs. 7-10 at first contact\n",
-           m.name, Y / 1e7);
+    printf("# material %s, yield strength Y = %.4g dyn/cm^2 (%.4g MPa), model: PD08 eqs. 7-10 at first contact\n",
+           m.name, Y, Y / 1e7);
     printf("%-4s %9s %14s %12s %14s\n", "#", "r [um]", "v_meas [m/s]", "v_JKR [m/s]", "h_root [cm]");
     int rc = 0;
     for (size_t i = 0; i < n; i++) {

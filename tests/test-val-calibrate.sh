@@ -1,0 +1,46 @@
+#!/bin/sh
+# sand-calibrate's input errors: exit 2 and a message naming file:line and
+# the field (or the file, when it cannot be read); --yield in dyn/cm^2.
+c="${top_builddir:-.}/validation/sand-calibrate"
+dir=$(mktemp -d) || exit 1
+trap 'rm -rf "$dir"' EXIT
+n=0
+ok() { n=$((n + 1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; fi; }
+echo "1..9"
+hdr='radius_um,v_crit_m_s,sigma_m_s,target,material,source'
+
+# expect_err NAME PATTERN: the last run exited 2 and said PATTERN
+expect_err() {
+  grep -q -- "$2" "$dir/err"; m=$?
+  [ "$rc" = 2 ] && [ "$m" = 0 ]; ok $? "$1: exit $rc, $(head -1 "$dir/err")"
+}
+
+"$c" --data "$dir/none.csv" >/dev/null 2>"$dir/err"; rc=$?
+expect_err "missing file" "$dir/none.csv: No such file"
+
+printf '%s\n0.6,1.2,0.1,flat,silica,x\n0.25,1.x9,0.4,flat,silica,x\n' "$hdr" > "$dir/num.csv"
+"$c" --data "$dir/num.csv" >/dev/null 2>"$dir/err"; rc=$?
+expect_err "bad number" "num.csv:3: field 'v_crit_m_s'"
+
+printf '# comment\n%s\n0.6,1.2,-0.1,flat,silica,x\n' "$hdr" > "$dir/neg.csv"
+"$c" --data "$dir/neg.csv" >/dev/null 2>"$dir/err"; rc=$?
+expect_err "negative sigma" "neg.csv:3: field 'sigma_m_s'"
+
+printf 'radius_um,v_crit_m_s,sigma_m_s,target,material,colour\n0.6,1.2,0.1,flat,silica,x\n' > "$dir/col.csv"
+"$c" --data "$dir/col.csv" >/dev/null 2>"$dir/err"; rc=$?
+expect_err "unknown column" "col.csv:1: .*'colour'"
+
+printf '%s\n0.6,1.2,0.1,wall,silica,x\n' "$hdr" > "$dir/tgt.csv"
+"$c" --data "$dir/tgt.csv" >/dev/null 2>"$dir/err"; rc=$?
+expect_err "unknown target" "tgt.csv:2: field 'target'"
+
+"$c" --yield -3 >/dev/null 2>"$dir/err"; rc=$?
+expect_err "negative --yield" "option --yield"
+
+# --yield is dyn/cm^2: the preset's 104 MPa given explicitly is the default.
+"$c" > "$dir/default.out" 2>&1
+"$c" --yield 1.04e9 > "$dir/cgs.out" 2>&1; rc=$?
+[ "$rc" = 0 ] && diff "$dir/default.out" "$dir/cgs.out" >/dev/null
+ok $? "--yield 1.04e9 (dyn/cm^2) gives the default (preset 104 MPa) output"
+grep -q 'Y = 1.04e+09 dyn/cm^2 (104 MPa)' "$dir/cgs.out"; ok $? "the output prints Y in dyn/cm^2 and MPa"
+"$c" --help | grep -q -- '--yield Y .*dyn/cm^2'; ok $? "--help says --yield is in dyn/cm^2"
