@@ -534,6 +534,10 @@ static int contact_break(sand_sim *sim, size_t k, double delta, const double n[3
     if (rc) return rc;
     if (sim->channels & SAND_CH_NORMAL) {
         sim_fix f = fix_of(c, 1.0);
+        /* The impulse along the current line of centres (the contact's n
+         * is the last evaluation's): off it, the fix would exert a torque
+         * about the pair's centre of mass and change angular momentum. */
+        memcpy(f.n, n, sizeof f.n);
         /* V at the last evaluation (the contact radius is still its) */
         f.dE = (sim_contact_energy(c) - c->pc->E_hyst) + w0 * c->Fn_prev * (delta - c->delta_prev);
         rc = fix_push(sim, &f);

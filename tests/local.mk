@@ -19,6 +19,9 @@ tests_test_sim_pair_LDADD = $(SIM_TEST_LDADD)
 tests_test_sim_chain_LDADD = $(TAP_LDADD)
 tests_test_contact_LDADD = $(TAP_LDADD)
 tests_test_sim_energy_LDADD = $(TAP_LDADD)
+check_PROGRAMS += tests/test-contact-invariants
+tests_test_contact_invariants_LDADD = $(TAP_LDADD)
+TESTS += tests/test-contact-invariants
 TESTS += tests/test-sim-pair tests/test-sim-chain tests/test-contact \
 	tests/test-sim-energy tests/test-sim-dt tests/test-sim-order tests/test-sim-impact
 
