@@ -3,7 +3,9 @@
 #include "config.h"
 #include <errno.h>
 #include <inttypes.h>
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -105,13 +107,165 @@ int sand_csv_row(FILE *fp, int ncol, const double *values)
 
 int sand_events_header(FILE *fp, const sand_output_info *info)
 {
-    static const char *const cols[] = {"time_s", "kind", "i", "j", "energy_erg"};
-    return sand_csv_header(fp, info, "event log (i: grain; j >= 0: grain, j < 0: wall number -1-j)", 5, cols);
+    csv_preamble(fp, info, "event log (i: grain; j >= 0: grain, j < 0: wall number -1-j)");
+    fprintf(fp, "# a slip (roll, slide, twist) that one contact repeats on consecutive steps is one row:\n"
+                "#   time_s of its first step, energy_erg summed, duration_s = steps x dt;\n"
+                "#   other events: duration_s 0, steps 1. A slip row is written when its slipping stops:\n"
+                "#   rows are in time order, except that a slip row follows the rows its episode spans\n");
+    fprintf(fp, "time_s,kind,i,j,energy_erg,duration_s,steps\n");
+    return ferror(fp) ? sand_error(SAND_EIO, "write failed") : SAND_OK;
 }
 
 int sand_events_row(FILE *fp, double t, const char *kind, long i, long j,
-                    double energy)
+                    double energy, double duration, uint64_t steps)
 {
-    fprintf(fp, "%.17g,%s,%ld,%ld,%.17g\n", t, kind, i, j, energy);
+    fprintf(fp, "%.17g,%s,%ld,%ld,%.17g,%.17g,%" PRIu64 "\n", t, kind, i, j, energy, duration, steps);
     return ferror(fp) ? sand_error(SAND_EIO, "write failed") : SAND_OK;
+}
+
+/* A slip episode still open: the same contact, the same kind, every step
+ * from first to last. */
+typedef struct ev_episode {
+    long i, j;
+    const char *kind;
+    uint64_t first, last;
+    double t0, energy;
+} ev_episode;
+
+struct sand_event_log {
+    FILE *fp;
+    double dt;
+    uint64_t step;        /* step of the latest event */
+    ev_episode *ep;       /* open episodes */
+    size_t n, cap;
+    size_t *slot;         /* hash of (i, j, kind) -> index + 1 into ep, 0: empty */
+    size_t nslot;         /* a power of two, >= 2 cap */
+};
+
+static size_t ep_hash(long i, long j, const char *kind, size_t mask)
+{
+    uint64_t h = (uint64_t)i * 0x9e3779b97f4a7c15ULL ^ (uint64_t)j * 0xc2b2ae3d27d4eb4fULL;
+    for (const char *c = kind; *c; c++) h = (h ^ (unsigned char)*c) * 0x100000001b3ULL;
+    return (size_t)(h ^ (h >> 29)) & mask;
+}
+
+static size_t *ep_find(sand_event_log *log, long i, long j, const char *kind)
+{
+    size_t mask = log->nslot - 1;
+    for (size_t k = ep_hash(i, j, kind, mask);; k = (k + 1) & mask) {
+        size_t e = log->slot[k];
+        if (!e) return &log->slot[k];
+        const ev_episode *p = &log->ep[e - 1];
+        if (p->i == i && p->j == j && strcmp(p->kind, kind) == 0) return &log->slot[k];
+    }
+}
+
+static void ep_rehash(sand_event_log *log)
+{
+    memset(log->slot, 0, log->nslot * sizeof *log->slot);
+    for (size_t e = 0; e < log->n; e++)
+        *ep_find(log, log->ep[e].i, log->ep[e].j, log->ep[e].kind) = e + 1;
+}
+
+static int ep_write(sand_event_log *log, const ev_episode *p)
+{
+    uint64_t steps = p->last - p->first + 1;
+    return sand_events_row(log->fp, p->t0, p->kind, p->i, p->j, p->energy, (double)steps * log->dt, steps);
+}
+
+/* Write and drop the episodes whose last step is before `before`. */
+static int ep_flush(sand_event_log *log, uint64_t before)
+{
+    size_t m = 0;
+    int rc = SAND_OK;
+    for (size_t e = 0; e < log->n; e++) {
+        if (log->ep[e].last < before) {
+            if (!rc) rc = ep_write(log, &log->ep[e]);
+        } else {
+            log->ep[m++] = log->ep[e];
+        }
+    }
+    if (m != log->n) {
+        log->n = m;
+        ep_rehash(log);
+    }
+    return rc;
+}
+
+int sand_event_log_open(sand_event_log **logp, FILE *fp, const sand_output_info *info, double dt)
+{
+    *logp = NULL;
+    sand_event_log *log = calloc(1, sizeof *log);
+    if (!log) return sand_error(SAND_ENOMEM, "out of memory");
+    log->fp = fp;
+    log->dt = dt;
+    log->nslot = 16;
+    log->slot = calloc(log->nslot, sizeof *log->slot);
+    if (!log->slot) { free(log); return sand_error(SAND_ENOMEM, "out of memory"); }
+    int rc = sand_events_header(fp, info);
+    if (rc) { sand_event_log_free(log); return rc; }
+    *logp = log;
+    return SAND_OK;
+}
+
+int sand_event_log_add(sand_event_log *log, uint64_t step, double t, const char *kind, long i, long j,
+                       double energy, int coalesce)
+{
+    int rc;
+    /* An episode that had no event in the step before this one is over. */
+    if (step != log->step) {
+        if (step > 0 && (rc = ep_flush(log, step - 1))) return rc;
+        log->step = step;
+    }
+    if (!coalesce) return sand_events_row(log->fp, t, kind, i, j, energy, 0.0, 1);
+    size_t *s = ep_find(log, i, j, kind);
+    if (*s) {
+        ev_episode *p = &log->ep[*s - 1];
+        if (p->last + 1 == step || p->last == step) {
+            p->last = step;
+            p->energy += energy;
+            return SAND_OK;
+        }
+        /* Not consecutive (only when steps are not fed in order): close it. */
+        if ((rc = ep_write(log, p))) return rc;
+        p->first = p->last = step;
+        p->t0 = t;
+        p->energy = energy;
+        return SAND_OK;
+    }
+    if (log->n == log->cap) {
+        size_t cap = log->cap ? 2 * log->cap : 64;
+        ev_episode *q = realloc(log->ep, cap * sizeof *q);
+        if (!q) return sand_error(SAND_ENOMEM, "out of memory");
+        log->ep = q;
+        log->cap = cap;
+        if (log->nslot < 2 * cap) {
+            size_t *ns = calloc(4 * cap, sizeof *ns);
+            if (!ns) return sand_error(SAND_ENOMEM, "out of memory");
+            free(log->slot);
+            log->slot = ns;
+            log->nslot = 4 * cap;
+            ep_rehash(log);
+        }
+        s = ep_find(log, i, j, kind);
+    }
+    log->ep[log->n] = (ev_episode){i, j, kind, step, step, t, energy};
+    *s = ++log->n;
+    return SAND_OK;
+}
+
+int sand_event_log_close(sand_event_log *log)
+{
+    if (!log) return SAND_OK;
+    int rc = ep_flush(log, UINT64_MAX);
+    sand_event_log_free(log);
+    return rc;
+}
+
+void sand_event_log_free(sand_event_log *log)
+{
+    if (!log) return;
+    free(log->ep);
+    free(log->slot);
+    free(log);
 }

@@ -669,11 +669,23 @@ typedef struct sand_output_info {
 int sand_csv_header(FILE *fp, const sand_output_info *info, const char *what,
                     int ncol, const char *const *columns);
 int sand_csv_row(FILE *fp, int ncol, const double *values);
-/* The event log: time_s,kind,i,j,energy_erg. */
+/* The event log: time_s,kind,i,j,energy_erg,duration_s,steps. */
 int sand_events_header(FILE *fp, const sand_output_info *info);
 /* i: a grain; j >= 0: a grain, j < 0: the wall number -1 - j. */
 int sand_events_row(FILE *fp, double t, const char *kind, long i, long j,
-                    double energy);
+                    double energy, double duration, uint64_t steps);
+/* The event log writer (output.c): writes the header, then one row per
+ * event, except that a slip (coalesce = 1) the same contact (i, j) makes
+ * on consecutive steps is one row, written when the episode ends: time of
+ * its first step, energy summed, duration steps x dt [s]. Events come in
+ * step order. close writes the open episodes and frees the log (fp stays
+ * open); free drops them. */
+typedef struct sand_event_log sand_event_log;
+int sand_event_log_open(sand_event_log **log, FILE *fp, const sand_output_info *info, double dt);
+int sand_event_log_add(sand_event_log *log, uint64_t step, double t, const char *kind, long i, long j,
+                       double energy, int coalesce);
+int sand_event_log_close(sand_event_log *log);
+void sand_event_log_free(sand_event_log *log);
 
 /* Extended XYZ (xyz.c): one frame with
  * Properties=id:I:1:radius:R:1:pos:R:3:velo:R:3:omega:R:3 and Time=. */

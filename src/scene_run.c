@@ -201,6 +201,7 @@ typedef struct scene_run {
     const sand_scene *s;
     sand_output_info info;
     sand_file f[RUN_NFILES];
+    sand_event_log *events; /* the events.csv writer (joins slip episodes) */
     int ncol;
     double *row;
     double *t_resp;       /* first-response time per grain (NAN: none yet) */
@@ -310,8 +311,10 @@ static int run_event(const sand_sim *sim, const sand_event *ev, void *ctx)
     (void)sim;
     scene_run *r = ctx;
     long j = ev->j_is_wall ? -1 - (long)ev->j : (long)ev->j;
-    return sand_events_row(r->f[RUN_EVENTS].fp, ev->t, event_names[ev->kind], (long)ev->i, j,
-                           ev->energy)
+    /* A slipping contact slips every step: one row per episode. */
+    int slip = ev->kind == SAND_EV_ROLL || ev->kind == SAND_EV_SLIDE || ev->kind == SAND_EV_TWIST;
+    return sand_event_log_add(r->events, ev->step, ev->t, event_names[ev->kind], (long)ev->i, j,
+                              ev->energy, slip)
                ? -1
                : 0;
 }
@@ -365,6 +368,8 @@ static int run_check_signal(const sand_sim *sim, const sand_event *ev, void *ctx
 
 static void run_abort(scene_run *r)
 {
+    sand_event_log_free(r->events);
+    r->events = NULL;
     for (int k = 0; k < RUN_NFILES; k++) sand_file_abort(&r->f[k]);
 }
 
@@ -463,7 +468,7 @@ static int scene_run_files(const sand_scene *s, const char *dir, int progress)
 
     if (s->output.events) {
         if ((rc = sand_file_open(&r.f[RUN_EVENTS], dir, "events.csv")) ||
-            (rc = sand_events_header(r.f[RUN_EVENTS].fp, &r.info)) ||
+            (rc = sand_event_log_open(&r.events, r.f[RUN_EVENTS].fp, &r.info, sand_sim_dt(sim))) ||
             (rc = sand_sim_add_observer(sim, s->output.event_kinds & ~(1u << SAND_EV_SAMPLE), run_event, &r)))
             goto fail;
     }
@@ -513,6 +518,9 @@ static int scene_run_files(const sand_scene *s, const char *dir, int progress)
     if (s->observers & SAND_OBS_RESPONSE &&
         (rc = run_write_response(&r, (const double(*)[3])x0, rad, n, wall_x0, wall_r)))
         goto fail;
+    rc = sand_event_log_close(r.events);
+    r.events = NULL;
+    if (rc) goto fail;
     for (int k = 0; k < RUN_NFILES; k++)
         if ((rc = sand_file_commit(&r.f[k]))) goto fail;
     goto done;

@@ -19,7 +19,7 @@ check() { # check DESCRIPTION COMMAND...
 
 BUILTINS="pair-flat pair-equal vibration chain50 ice-chain100 cake-compress cake-sound-rbd ccp-sound"
 BAD="bad-syntax bad-unknown-key bad-type bad-range bad-missing-file"
-echo "1..$((4 + 8 + 5 * 3 + 2 + 5 + 8 + 2 + 2 + 1 + 1))"
+echo "1..$((4 + 8 + 5 * 3 + 2 + 5 + 9 + 2 + 2 + 1 + 1))"
 
 # --- version, help, list ------------------------------------------------
 "$SAND" --version >"$TMP/v" 2>&1
@@ -96,6 +96,9 @@ check "each CSV header names scene, seed, units and version" sh -c "
         grep -q '^# units: cgs' \$f && grep -q '^# sand [0-9]' \$f || exit 1
     done"
 check "the grains touch: a 'made' event between grains 0 and 1" grep -q '^[0-9.e+-]*,made,0,1,' "$out/events.csv"
+check "events.csv columns: time_s,kind,i,j,energy_erg,duration_s,steps; a made row has duration 0, 1 step" sh -c "
+    grep -qx 'time_s,kind,i,j,energy_erg,duration_s,steps' '$out/events.csv' &&
+    grep -q '^[0-9.e+-]*,made,0,1,[0-9.e+-]*,0,1\$' '$out/events.csv'"
 check "the saved scene is the run's (duration 4e-8 s)" grep -q 'duration = 4e-8;' "$out/scene.cfg"
 if "$PYTHON" -c 'import numpy' 2>/dev/null; then
     "$PYTHON" - "$out" >"$TMP/py" 2>&1 <<'EOF'
@@ -109,6 +112,7 @@ assert s["time_s"][0] == 0 and abs(s["time_s"][-1] - 4e-8) < 1e-9, s["time_s"][-
 assert np.all(np.isfinite(s["E_total_erg"]))
 e = np.genfromtxt(rows(d + "/events.csv"), delimiter=",", names=True, dtype=None, encoding="ascii")
 assert "made" in np.atleast_1d(e["kind"]).tolist()
+assert e.dtype.names[-2:] == ("duration_s", "steps"), e.dtype.names
 # extended XYZ, parsed frame by frame
 lines = open(d + "/frames.xyz").read().splitlines()
 k, frames = 0, []

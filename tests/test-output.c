@@ -3,6 +3,7 @@
  * by an independent reader written here, and the XYZ reader's errors. */
 #include "config.h"
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -102,25 +103,123 @@ static void test_csv(const char *dir)
 
     sand_file_open(&f, dir, "events.csv");
     sand_events_header(f.fp, &info);
-    sand_events_row(f.fp, 1.5e-9, "made", 3, -1, 0.0);
-    sand_events_row(f.fp, 2.5e-9, "asperity", 3, 7, 4.25e-12);
+    sand_events_row(f.fp, 1.5e-9, "made", 3, -1, 0.0, 0.0, 1);
+    sand_events_row(f.fp, 2.5e-9, "roll", 3, 7, 4.25e-12, 3e-10, 3);
     sand_file_commit(&f);
     snprintf(path, sizeof path, "%s/events.csv", dir);
     s = slurp(path);
-    const char *body = s ? strstr(s, "\ntime_s,kind,i,j,energy_erg\n") : NULL;
+    static const char hdr[] = "\ntime_s,kind,i,j,energy_erg,duration_s,steps\n";
+    const char *body = s ? strstr(s, hdr) : NULL;
     int ev_ok = body && strstr(s, "# seed: 1234567890123\n");
     if (ev_ok) {
-        /* Two rows: time, kind, i, j, energy, read back exactly. */
-        double t1, t2, e1, e2;
-        long i1, j1, i2, j2;
+        /* Two rows: time, kind, i, j, energy, duration, steps, read back exactly. */
+        double t1, t2, e1, e2, d1, d2;
+        long i1, j1, i2, j2, n1, n2;
         char k1[16], k2[16];
-        int got = sscanf(body + 28, "%lf,%15[^,],%ld,%ld,%lf\n%lf,%15[^,],%ld,%ld,%lf", &t1, k1, &i1, &j1,
-                         &e1, &t2, k2, &i2, &j2, &e2);
-        ev_ok = got == 10 && t1 == 1.5e-9 && strcmp(k1, "made") == 0 && i1 == 3 && j1 == -1 && e1 == 0 &&
-                t2 == 2.5e-9 && strcmp(k2, "asperity") == 0 && i2 == 3 && j2 == 7 && e2 == 4.25e-12;
+        int got = sscanf(body + strlen(hdr), "%lf,%15[^,],%ld,%ld,%lf,%lf,%ld\n%lf,%15[^,],%ld,%ld,%lf,%lf,%ld",
+                         &t1, k1, &i1, &j1, &e1, &d1, &n1, &t2, k2, &i2, &j2, &e2, &d2, &n2);
+        ev_ok = got == 14 && t1 == 1.5e-9 && strcmp(k1, "made") == 0 && i1 == 3 && j1 == -1 && e1 == 0 &&
+                d1 == 0 && n1 == 1 && t2 == 2.5e-9 && strcmp(k2, "roll") == 0 && i2 == 3 && j2 == 7 &&
+                e2 == 4.25e-12 && d2 == 3e-10 && n2 == 3;
     }
     tap_ok(ev_ok, "event log: header row and one row per event, values exact");
     free(s);
+}
+
+/* Read an event log's rows after its header row; returns the count. */
+typedef struct ev_row { double t, e, d; char kind[16]; long i, j, n; } ev_row;
+static int read_events(const char *path, ev_row *row, int max)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp) return -1;
+    char line[1024];
+    int n = 0, body = 0;
+    while (fgets(line, sizeof line, fp)) {
+        if (line[0] == '#') continue;
+        if (!body) { body = strcmp(line, "time_s,kind,i,j,energy_erg,duration_s,steps\n") == 0 ? 1 : -1; continue; }
+        if (body < 0 || n == max) { n = -1; break; }
+        ev_row *r = &row[n];
+        if (sscanf(line, "%lf,%15[^,],%ld,%ld,%lf,%lf,%ld", &r->t, r->kind, &r->i, &r->j, &r->e, &r->d, &r->n) != 7) {
+            n = -1;
+            break;
+        }
+        n++;
+    }
+    fclose(fp);
+    return n;
+}
+
+/* The log writer joins a contact's slips of consecutive steps into one
+ * row; everything else stays one row per event. Expected rows written out
+ * by hand from the rule (energies dyadic: the sums are exact). */
+static void test_event_log(const char *dir)
+{
+    sand_output_info info = {"unit-test", 1, NULL};
+    const double dt = 1e-10;
+    sand_file f;
+    sand_event_log *log;
+    char path[600];
+    int rc = sand_file_open(&f, dir, "ev1.csv");
+    rc = rc ? rc : sand_event_log_open(&log, f.fp, &info, dt);
+    /* step: event */
+    rc = rc ? rc : sand_event_log_add(log, 10, 10 * dt, "roll", 3, 7, 0.25, 1);
+    rc = rc ? rc : sand_event_log_add(log, 11, 11 * dt, "roll", 3, 7, 0.5, 1);
+    rc = rc ? rc : sand_event_log_add(log, 11, 11 * dt, "roll", 3, 8, 1.0, 1);
+    rc = rc ? rc : sand_event_log_add(log, 11, 11 * dt, "slide", 3, 7, 2.0, 1);
+    rc = rc ? rc : sand_event_log_add(log, 12, 12 * dt, "roll", 3, 7, 0.125, 1);
+    rc = rc ? rc : sand_event_log_add(log, 12, 12 * dt, "slide", 3, 7, 4.0, 1);
+    rc = rc ? rc : sand_event_log_add(log, 12, 12 * dt, "made", 5, -2, 0.0, 0);
+    rc = rc ? rc : sand_event_log_add(log, 13, 13 * dt, "made", 5, -2, 0.0, 0);
+    rc = rc ? rc : sand_event_log_add(log, 15, 15 * dt, "roll", 3, 7, 8.0, 1);  /* a gap: a new episode */
+    rc = rc ? rc : sand_event_log_close(log);
+    rc = rc ? rc : sand_file_commit(&f);
+    snprintf(path, sizeof path, "%s/ev1.csv", dir);
+    ev_row r[16];
+    int n = rc ? -1 : read_events(path, r, 16);
+    /* In the order written: made rows at once; an episode when the first
+     * event of a step shows that it missed the step before (3-8 ended at
+     * step 11: written at step 13; 3-7 roll and slide ended at 12: at 15);
+     * at close the last one. */
+    static const ev_row want[] = {
+        {12e-10, 0.0, 0, "made", 5, -2, 1},       {11e-10, 1.0, 1e-10, "roll", 3, 8, 1},
+        {13e-10, 0.0, 0, "made", 5, -2, 1},       {10e-10, 0.875, 3e-10, "roll", 3, 7, 3},
+        {11e-10, 6.0, 2e-10, "slide", 3, 7, 2},   {15e-10, 8.0, 1e-10, "roll", 3, 7, 1}};
+    int nw = (int)(sizeof want / sizeof *want), same = n == nw;
+    for (int k = 0; same && k < nw; k++)
+        same = fabs(r[k].t - want[k].t) <= 1e-15 * want[k].t && r[k].e == want[k].e &&
+               fabs(r[k].d - want[k].d) <= 1e-15 * want[k].d && strcmp(r[k].kind, want[k].kind) == 0 &&
+               r[k].i == want[k].i && r[k].j == want[k].j && r[k].n == want[k].n;
+    tap_ok(same, "slip episodes: one row each (first time, summed energy, steps x dt), others one row per "
+           "event (%d rows, want %d) %s", n, nw, rc ? sand_errmsg() : "");
+
+    /* Many contacts at once (the hash grows past its first size): 3000
+     * contacts, contact c slipping on steps c % 7 .. c % 7 + c % 5, energy
+     * 2^-(c % 4) each step. */
+    enum { NC = 3000 };
+    rc = sand_file_open(&f, dir, "ev2.csv");
+    rc = rc ? rc : sand_event_log_open(&log, f.fp, &info, dt);
+    for (uint64_t st = 0; st < 12 && !rc; st++)
+        for (long c = 0; c < NC && !rc; c++)
+            if (st >= (uint64_t)(c % 7) && st <= (uint64_t)(c % 7 + c % 5))
+                rc = sand_event_log_add(log, st, (double)st * dt, "twist", c, c + 1, ldexp(1, -(int)(c % 4)), 1);
+    rc = rc ? rc : sand_event_log_close(log);
+    rc = rc ? rc : sand_file_commit(&f);
+    snprintf(path, sizeof path, "%s/ev2.csv", dir);
+    ev_row *big = malloc(2 * NC * sizeof *big);
+    n = rc || !big ? -1 : read_events(path, big, 2 * NC);
+    int seen_ok = n == NC;
+    char *seen = calloc(NC, 1);
+    for (int k = 0; seen_ok && seen && k < n; k++) {
+        long c = big[k].i;
+        long steps = c % 5 + 1;
+        seen_ok = c >= 0 && c < NC && !seen[c] && big[k].j == c + 1 && big[k].n == steps &&
+                  big[k].e == steps * ldexp(1, -(int)(c % 4)) && fabs(big[k].t - (double)(c % 7) * dt) <= 1e-15 * dt &&
+                  fabs(big[k].d - (double)steps * dt) <= 1e-15 * (double)steps * dt;
+        if (seen) seen[c] = 1;
+    }
+    tap_ok(seen_ok && seen, "%d contacts slipping together: one row each, steps and energy exact (%d rows)", NC, n);
+    free(seen);
+    free(big);
 }
 
 /* An independent reader of the frame: the count, the exact Properties
@@ -230,9 +329,10 @@ int main(void)
         printf("Bail out! cannot create a temporary directory\n");
         return 1;
     }
-    tap_plan(5 + 3 + 5);
+    tap_plan(5 + 3 + 2 + 5);
     test_atomic(dir);
     test_csv(dir);
+    test_event_log(dir);
     test_xyz(dir);
     char cmd[128];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
