@@ -69,7 +69,7 @@ static const char cake_compress[] =
     "channels = { damping = { on = true; }; };\n"
     "time = { duration = 1.32e-4; };\n"  /* the moving wall travels half the height */
     "observers = [ \"energies\", \"wall_force\", \"contacts\", \"filling_factor\" ];\n"
-    /* rolling slips come every step from every slipping contact: not logged */
+    /* slips not logged: 42 MB even with one row per slip episode (4.3 GB one row per step) */
     "output = { csv_interval = 1e-7; xyz_interval = 1e-5; event_kinds = [ \"made\", \"broken\" ]; };\n";
 
 static const char cake_sound_rbd[] =
@@ -83,7 +83,8 @@ static const char cake_sound_rbd[] =
     /* the cake is ~33 um high; the response front moves at ~25 m/s */
     "time = { duration = 2e-6; };\n"
     "observers = [ \"energies\", \"wall_force\", \"contacts\", \"response\" ];\n"
-    "output = { csv_interval = 1e-9; event_kinds = [ \"made\", \"broken\" ]; };\n";
+    /* every kind: slip episodes are one row each, 158 kB (5.1 MB one row per slipping step) */
+    "output = { csv_interval = 1e-9; event_kinds = [ \"made\", \"broken\", \"roll\", \"slide\", \"twist\", \"asperity\" ]; };\n";
 
 static const char ccp_sound[] =
     "name = \"ccp-sound\";\n"
@@ -94,7 +95,8 @@ static const char ccp_sound[] =
     "walls = ( { radius = 1e-2; at = \"-z\"; gap = 0.0; speed = 100.0; } );\n"
     "time = { duration = 1e-7; };\n"
     "observers = [ \"energies\", \"wall_force\", \"contacts\", \"response\" ];\n"
-    "output = { csv_interval = 1e-10; event_kinds = [ \"made\", \"broken\" ]; };\n";
+    /* every kind: 256 kB */
+    "output = { csv_interval = 1e-10; event_kinds = [ \"made\", \"broken\", \"roll\", \"slide\", \"twist\", \"asperity\" ]; };\n";
 
 const sand_scene_builtin sand_scene_builtins[] = {
     {"pair-flat", "0.6 um silica grain hitting a flat silica surface at 10 cm/s", pair_flat},
