@@ -236,7 +236,9 @@ int sim_neighbors_build(sand_sim *sim)
     }
     sim->nb_start[n] = m;
     sim->nb_n = m;
-    /* Wall lists: grains within r_i + R_wall + skin, in index order. */
+    /* Wall lists: grains within r_i + R_wall + skin (a plane: whose
+     * centre lies within r_i + skin of it), in index order. Walls are
+     * few: every grain is tested against each. */
     size_t mw = 0;
     for (size_t w = 0; w < sim->nw; w++) {
         sim->wnb_start[w] = mw;
@@ -244,8 +246,13 @@ int sim_neighbors_build(sand_sim *sim)
         for (size_t i = 0; i < n; i++) {
             const sand_grain *gi = &sim->g[i];
             double d0 = wl->x[0] - gi->x[0], d1 = wl->x[1] - gi->x[1], d2 = wl->x[2] - gi->x[2];
-            double cut = gi->r + wl->r + sim->skin;
-            if (d0 * d0 + d1 * d1 + d2 * d2 > cut * cut) continue;
+            if (wl->is_plane) {
+                double hp = -(d0 * wl->normal[0] + d1 * wl->normal[1] + d2 * wl->normal[2]);
+                if (hp > gi->r + sim->skin) continue;
+            } else {
+                double cut = gi->r + wl->r + sim->skin;
+                if (d0 * d0 + d1 * d1 + d2 * d2 > cut * cut) continue;
+            }
             if ((rc = list_grow(&sim->wnb_i, &sim->wnb_c, &sim->wnb_cap, mw + 1))) return rc;
             sim->wnb_i[mw] = i;
             sim->wnb_c[mw] = -1;

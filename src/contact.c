@@ -101,18 +101,36 @@ static inline void work_weights(const sand_sim *sim, double *w0, double *w1)
     else { *w0 = 0.5; *w1 = 0.5; }
 }
 
+/* The plane of a contact, or NULL (a grain or a wall sphere). */
+static inline const sand_wall *plane_of(const sand_sim *sim, const sim_contact *c)
+{
+    return c->pub.j_is_wall && sim->w[c->j].is_plane ? &sim->w[c->j] : NULL;
+}
+
 /* Tangential spring energies of a contact (W07): rolling k_r |xi|^2 / 2,
- * sliding k_s |zeta|^2 / 2, twisting k_t phi^2 / 2. */
-static inline void tangential_state(const sim_contact *c, double ri, double rj,
+ * sliding k_s |zeta|^2 / 2, twisting k_t phi^2 / 2.
+ *
+ * A plane is the limit r_j -> inf of a wall sphere (not turning, centre
+ * x_j). Rolling: R -> r_i and n2 stays the sphere's fixed pointer, -n1 at
+ * formation = the plane's normal: xi = r_i (n1 + n2) as for a sphere.
+ * Sliding: with P = 1 - n n, zeta = P (r_i n1 - r_j n2), and since
+ * x_j - x_i = L n, r_i n1 - r_j n2 = (x_i + r_i n1) - (x_j + r_j n2) + L n,
+ * so zeta = P ((x_i + r_i n1) - (x_j + r_j n2)): the grain's contact point
+ * relative to the wall's material contact point. For the plane, x_j + r_j
+ * n2 -> x_w + sw, sw fixed in the plane at formation (P (x_i - x_w)), and
+ * n = -normal is fixed: d = x_i - x_w + r_i n1 - sw, zeta = P d. */
+static inline void tangential_state(const sand_sim *sim, const sim_contact *c, double ri, double rj,
                                     double *Ur, double *Us, double *Ut, double xi[3],
                                     double zeta[3], double *dn_out)
 {
     const sand_pair *p = &c->pc->p;
     const sand_contact *q = &c->pub;
+    const sand_wall *pl = plane_of(sim, c);
     double d[3];
     for (int k = 0; k < 3; k++) {
         xi[k] = p->R * (q->n1[k] + q->n2[k]);   /* W07: xi = R (n1 + n2) */
-        d[k] = ri * q->n1[k] - rj * q->n2[k];
+        d[k] = pl ? sim->g[c->i].x[k] - pl->x[k] + ri * q->n1[k] - c->sw[k]
+                  : ri * q->n1[k] - rj * q->n2[k];
     }
     double dn = dot3(d, q->n);
     *dn_out = dn;
@@ -150,8 +168,9 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
     sand_contact *q = &c->pub;
     unsigned ch = sim->channels;
     double Ur, Us, Ut, xi[3], zeta[3], dn;
+    const int plane = plane_of(sim, c) != NULL;
     sim->counts.tangential_evals++;
-    tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta, &dn);
+    tangential_state(sim, c, ri, rj, &Ur, &Us, &Ut, xi, zeta, &dn);
     int rc = SAND_OK;
 
     /* The springs as the drift left them, before any slip. */
@@ -165,13 +184,16 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
          * (to first order; repeated for the normalisation). */
         for (int it = 0; it < 4 && dot3(xi, xi) > p->xi_roll * p->xi_roll; it++) {
             double back = 1.0 - p->xi_roll / sqrt(dot3(xi, xi));
+            /* A plane (r_j -> inf): n2 stays, its contact point r_j n2
+             * moves by the limit of -back xi, sw -= back xi. */
             for (int k = 0; k < 3; k++) {
                 q->n1[k] -= back * xi[k] / ri;
-                q->n2[k] -= back * xi[k] / rj;
+                if (plane) c->sw[k] -= back * xi[k];
+                else q->n2[k] -= back * xi[k] / rj;
             }
             normalize3(q->n1);
-            normalize3(q->n2);
-            tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta, &dn);
+            if (!plane) normalize3(q->n2);
+            tangential_state(sim, c, ri, rj, &Ur, &Us, &Ut, xi, zeta, &dn);
         }
         slipped |= SAND_CH_ROLL;
     }
@@ -179,14 +201,21 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
         /* Sliding limit (W07): move the pointers so that |zeta| = xi_slide,
          * with e_i = -e_j so that xi is unchanged. */
         for (int it = 0; it < 4 && dot3(zeta, zeta) > p->xi_slide * p->xi_slide; it++) {
-            double back = (1.0 - p->xi_slide / sqrt(dot3(zeta, zeta))) / (ri + rj);
-            for (int k = 0; k < 3; k++) {
-                q->n1[k] -= back * zeta[k];
-                q->n2[k] += back * zeta[k];
+            double f_back = 1.0 - p->xi_slide / sqrt(dot3(zeta, zeta));
+            if (plane) {
+                /* r_j -> inf: n1's share r_i/(r_i + r_j) -> 0, the plane's
+                 * contact point takes the whole move: sw += back zeta. */
+                for (int k = 0; k < 3; k++) c->sw[k] += f_back * zeta[k];
+            } else {
+                double back = f_back / (ri + rj);
+                for (int k = 0; k < 3; k++) {
+                    q->n1[k] -= back * zeta[k];
+                    q->n2[k] += back * zeta[k];
+                }
+                normalize3(q->n1);
+                normalize3(q->n2);
             }
-            normalize3(q->n1);
-            normalize3(q->n2);
-            tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta, &dn);
+            tangential_state(sim, c, ri, rj, &Ur, &Us, &Ut, xi, zeta, &dn);
         }
         slipped |= SAND_CH_SLIDE;
     }
@@ -255,12 +284,18 @@ static int contact_tangential(sand_sim *sim, sim_contact *c, double ri, double r
         /* Gradients of U = k_s |P d|^2 / 2, d = r_i n1 - r_j n2, P = 1 - n n:
          * F_j = k_s (d.n)/L zeta = -F_i; T_i = -k_s r_i n1 x zeta,
          * T_j = k_s r_j n2 x zeta (W07 form, exact derivative). */
-        double s = p->k_slide * dn / L, si = p->k_slide * ri, sj = p->k_slide * rj;
+        /* A plane: n fixed, d depends on x_i directly: F_i = -k_s zeta
+         * (the limit dn/L -> 1); the force on the plane acts at the
+         * contact point (its torque about x_w is added in apply). */
+        double s = plane ? p->k_slide : p->k_slide * dn / L, si = p->k_slide * ri;
         for (int k = 0; k < 3; k++) f[k] += s * zeta[k];
         cross3(q->n1, zeta, tmp);
         for (int k = 0; k < 3; k++) ti[k] -= si * tmp[k];
-        cross3(q->n2, zeta, tmp);
-        for (int k = 0; k < 3; k++) tj[k] += sj * tmp[k];
+        if (!plane) {
+            double sj = p->k_slide * rj;
+            cross3(q->n2, zeta, tmp);
+            for (int k = 0; k < 3; k++) tj[k] += sj * tmp[k];
+        }
     }
     if (ch & SAND_CH_TWIST) {
         /* U = k_t phi^2 / 2 with d phi/dt = (w_i - w_j).n: T_i = -k_t phi n. */
@@ -283,6 +318,14 @@ static inline void apply(sand_sim *sim, const sim_contact *c, const double f[3],
     if (q->j_is_wall) {
         sand_wall *w = &sim->w[c->j];
         for (int k = 0; k < 3; k++) { w->f[k] += f[k]; w->t[k] += tj[k]; }
+        if (w->is_plane) {
+            /* a plane's torque about its point x: f acts at the contact
+             * point x_i + (r_i - delta) n, on the plane */
+            double arm[3], tmp[3];
+            for (int k = 0; k < 3; k++) arm[k] = gi->x[k] + (gi->r - q->delta) * q->n[k] - w->x[k];
+            cross3(arm, f, tmp);
+            for (int k = 0; k < 3; k++) w->t[k] += tmp[k];
+        }
     } else {
         sand_grain *gj = &sim->g[c->j];
         for (int k = 0; k < 3; k++) { gj->f[k] += f[k]; gj->t[k] += tj[k]; }
@@ -294,6 +337,15 @@ static inline double pair_geometry(const sand_sim *sim, size_t i, size_t j, int 
                                    double n[3], double *L)
 {
     const double *xi = sim->g[i].x, *xj = pos_j(sim, j, wall);
+    if (wall && sim->w[j].is_plane) {
+        /* A plane: n = -normal, L = the centre's height above it,
+         * delta = r_i - L (the limit of r_i + r_j - |x_j - x_i|). */
+        const double *np = sim->w[j].normal;
+        double h = (xi[0] - xj[0]) * np[0] + (xi[1] - xj[1]) * np[1] + (xi[2] - xj[2]) * np[2];
+        n[0] = -np[0]; n[1] = -np[1]; n[2] = -np[2];
+        *L = h;
+        return sim->g[i].r - h;
+    }
     double rj = wall ? sim->w[j].r : sim->g[j].r;
     double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
     double l = sqrt(dot3(d, d));
@@ -433,6 +485,12 @@ static sim_contact *contact_new(sand_sim *sim, size_t i, size_t j, int wall, lon
         c->pub.n1[d] = s * n[d];     /* pointers unstretched: xi = zeta = 0 */
         c->pub.n2[d] = -s * n[d];
     }
+    if (wall && sim->w[j].is_plane) {
+        /* the plane's contact point under the grain: sw = P (x_i - x_w) */
+        const double *np = sim->w[j].normal, *xw = sim->w[j].x, *xg = sim->g[i].x;
+        double h = (xg[0] - xw[0]) * np[0] + (xg[1] - xw[1]) * np[1] + (xg[2] - xw[2]) * np[2];
+        for (int d = 0; d < 3; d++) c->sw[d] = xg[d] - xw[d] - h * np[d];
+    }
     if (wall) sim->wnb_c[nb] = (long)k;
     else sim->nb_c[nb] = (long)k;
     return c;
@@ -453,7 +511,9 @@ static int contact_form(sand_sim *sim, size_t i, size_t j, int wall, long nb,
     double rj = wall ? sim->w[j].r : sim->g[j].r;
     double d0[3];
     for (int k = 0; k < 3; k++) d0[k] = (xj[k] - dt * vj[k]) - (xi[k] - dt * vi[k]);
-    double delta_prev = sim->g[i].r + rj - sqrt(dot3(d0, d0));
+    double delta_prev = wall && sim->w[j].is_plane
+        ? sim->g[i].r + dot3(d0, sim->w[j].normal)   /* r_i - height before the drift */
+        : sim->g[i].r + rj - sqrt(dot3(d0, d0));
     double u_touch = rel_normal_velocity(sim, i, j, wall, n);
 
     sim_contact *c = contact_new(sim, i, j, wall, nb, n, delta);
@@ -510,7 +570,7 @@ static double tangential_break_work(const sand_sim *sim, sim_contact *c, const d
     double n_old[3], Ur, Us, Ut, xi[3], zeta[3], dn, W = 0.0;
     memcpy(n_old, q->n, sizeof n_old);
     memcpy(q->n, n, sizeof q->n);
-    tangential_state(c, ri, rj, &Ur, &Us, &Ut, xi, zeta, &dn);
+    tangential_state(sim, c, ri, rj, &Ur, &Us, &Ut, xi, zeta, &dn);
     memcpy(q->n, n_old, sizeof q->n);
     for (int k = 0; k < 3; k++) {
         if (ch & SAND_CH_ROLL) W -= p->k_roll * q->xi[k] * (xi[k] - q->xi[k]);

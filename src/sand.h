@@ -214,11 +214,16 @@ typedef struct sand_grain {
     int type;                /* index of the grain's radius in the pair table */
 } sand_grain;
 
-/* A wall: kinematic sphere. f, t: force and torque the grains exert on it
- * at the current step; work: work done by the wall on the grains so far. */
+/* A wall: kinematic sphere, or a plane (is_plane: r = SAND_FLAT, x a
+ * point on it, normal the unit normal towards the grains). f, t: force and
+ * torque the grains exert on it at the current step (a sphere's torque
+ * about its centre, a plane's about its point x); work: work done by the
+ * wall on the grains so far. */
 typedef struct sand_wall {
     double x[3], v[3];
     double r;
+    double normal[3];
+    int is_plane;
     double f[3], t[3];
     double work;  /* [erg] */
     size_t n_contacts;
@@ -305,6 +310,11 @@ long sand_sim_add_grain(sand_sim *sim, const double x[3], const double v[3],
 /* Add a wall sphere of radius r at x moving at the constant velocity v
  * (NULL: fixed); returns its index or a negative error code. */
 long sand_sim_add_wall(sand_sim *sim, const double x[3], const double v[3], double r);
+/* Add a plane through x with unit normal n (towards the grains; normalised
+ * on use) moving at the constant velocity v (NULL: fixed); a wall in the
+ * same index space as the spheres. A grain i touches it with the pair
+ * constants of sand_pair_init(m, r_i, SAND_FLAT) (R = r_i, mu = m_i). */
+long sand_sim_add_plane(sand_sim *sim, const double x[3], const double n[3], const double v[3]);
 /* Change a wall's prescribed velocity (allowed at any time). */
 int sand_sim_set_wall_velocity(sand_sim *sim, size_t k, const double v[3]);
 

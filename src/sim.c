@@ -137,6 +137,27 @@ long sand_sim_add_wall(sand_sim *s, const double x[3], const double v[3], double
     return (long)s->nw++;
 }
 
+long sand_sim_add_plane(sand_sim *s, const double x[3], const double n[3], const double v[3])
+{
+    if (not_prepared(s, "sand_sim_add_plane")) return -SAND_EINVAL;
+    if (!x || !n || !finite3(x) || !finite3(n) || !finite3(v))
+        return -sand_error(SAND_EINVAL, "plane %zu: point, normal and velocity must be finite", s->nw);
+    double nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(nn > 0))
+        return -sand_error(SAND_EINVAL, "plane %zu: the normal must not be zero", s->nw);
+    if (sim_grow((void **)&s->w, &s->capw, s->nw + 1, sizeof *s->w)) return -SAND_ENOMEM;
+    sand_wall *wl = &s->w[s->nw];
+    memset(wl, 0, sizeof *wl);
+    for (int k = 0; k < 3; k++) {
+        wl->x[k] = x[k];
+        wl->v[k] = v ? v[k] : 0.0;
+        wl->normal[k] = n[k] / nn;
+    }
+    wl->r = SAND_FLAT;
+    wl->is_plane = 1;
+    return (long)s->nw++;
+}
+
 int sand_sim_set_wall_velocity(sand_sim *s, size_t k, const double v[3])
 {
     if (k >= s->nw) return sand_error(SAND_EINVAL, "wall %zu does not exist (%zu walls)", k, s->nw);

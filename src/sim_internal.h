@@ -32,6 +32,8 @@ typedef struct sim_contact {
     double Ut;        /* tangential spring energy (roll + slide + twist) */
     double Ur, Us, Ut_w; /* per channel */
     double phi_prev;  /* twisting angle at the last evaluation (after any slip) */
+    double sw[3];     /* a plane's contact point fixed in the plane, from its
+                         point x (the limit of r_j n2 of a wall sphere) */
 } sim_contact;
 
 /* A velocity change to apply after the step (event energy corrections). */

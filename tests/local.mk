@@ -22,6 +22,9 @@ tests_test_sim_energy_LDADD = $(TAP_LDADD)
 check_PROGRAMS += tests/test-contact-invariants
 tests_test_contact_invariants_LDADD = $(TAP_LDADD)
 TESTS += tests/test-contact-invariants
+check_PROGRAMS += tests/test-sim-plane
+tests_test_sim_plane_LDADD = $(SIM_TEST_LDADD)
+TESTS += tests/test-sim-plane
 TESTS += tests/test-sim-pair tests/test-sim-chain tests/test-contact \
 	tests/test-sim-energy tests/test-sim-dt tests/test-sim-order tests/test-sim-impact
 
