@@ -11,9 +11,9 @@
 static const char pair_flat[] =
     "name = \"pair-flat\";\n"
     "description = \"0.6 um silica grain hitting a flat silica surface head-on at 10 cm/s (PD08 sect. 2.2); "
-    "the flat is a fixed 1 cm wall grain (reduced radius within 6e-5 of the flat's)\";\n"
+    "the flat is a fixed plane\";\n"
     "material = \"silica\";\n"
-    "geometry = { kind = \"pair\"; r1 = 0.6e-4; r2 = 1.0; wall = true; speed = 10.0; gap = 0.6e-7; };\n"
+    "geometry = { kind = \"pair\"; r1 = 0.6e-4; r2 = \"flat\"; wall = true; speed = 10.0; gap = 0.6e-7; };\n"
     "channels = { asperity = { on = false; h = 0.0; }; };\n"
     "time = { duration = 2.5e-7; };\n"   /* ~20 periods */
     "output = { csv_interval = 1e-10; };\n";

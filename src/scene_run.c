@@ -102,9 +102,14 @@ static void scene_wall_place(const sand_scene_wall *W, const sand_grains *g, dou
         double rho2 = 0;
         for (int d = 0; d < 3; d++)
             if (d != a) rho2 += (g->x[k][d] - c[d]) * (g->x[k][d] - c[d]);
-        double reach = W->radius + g->r[k] + W->gap, t;
-        if (rho2 >= reach * reach) continue; /* this grain lies beside the wall */
-        double h = sqrt(reach * reach - rho2);
+        double reach = W->radius + g->r[k] + W->gap, t, h;
+        if (isinf(W->radius)) {
+            /* a plane: its surface `gap` from the outermost grain surface */
+            h = g->r[k] + W->gap;
+        } else {
+            if (rho2 >= reach * reach) continue; /* this grain lies beside the wall */
+            h = sqrt(reach * reach - rho2);
+        }
         t = W->side > 0 ? g->x[k][a] + h : g->x[k][a] - h;
         best = W->side > 0 ? fmax(best, t) : fmin(best, t);
     }
@@ -133,10 +138,12 @@ int sand_scene_build(const sand_scene *s, sand_sim **out)
         double v1 = G->r2_wall ? G->speed : G->speed * p.m2 / (p.m1 + p.m2);
         double v2 = G->r2_wall ? 0.0 : -G->speed * p.m1 / (p.m1 + p.m2);
         if (isinf(G->r2)) {
-            /* The simulator's walls are spheres. */
-            rc = sand_error(SAND_EINVAL, "geometry.r2: a flat wall cannot be simulated (walls are "
-                                         "spheres); give a wall radius, e.g. r2 = 1.0 (cm) and wall = true");
-            goto out;
+            /* A flat: sand_build_pair put grain 1 at (r1 + gap, b, 0) in
+             * front of the plane x = 0; it moves along -x. */
+            long k = sand_sim_add_grain(sim, g.x[0], (double[3]){-G->speed, 0, 0}, NULL, g.r[0]);
+            if (k < 0) { rc = (int)-k; goto out; }
+            k = sand_sim_add_plane(sim, (double[3]){0, 0, 0}, (double[3]){1, 0, 0}, NULL);
+            if (k < 0) { rc = (int)-k; goto out; }
         } else {
             long k = sand_sim_add_grain(sim, g.x[0], (double[3]){v1, 0, 0}, NULL, g.r[0]);
             if (k < 0) { rc = (int)-k; goto out; }
@@ -160,7 +167,14 @@ int sand_scene_build(const sand_scene *s, sand_sim **out)
                 goto out;
             }
             v[W->axis] = -W->side * W->speed; /* towards the grains */
-            long q = sand_sim_add_wall(sim, x, v, W->radius);
+            long q;
+            if (isinf(W->radius)) {
+                /* a plane perpendicular to its axis, facing the grains */
+                double n[3] = {0, 0, 0};
+                n[W->axis] = -W->side;
+                q = sand_sim_add_plane(sim, x, n, v);
+            } else
+                q = sand_sim_add_wall(sim, x, v, W->radius);
             if (q < 0) { rc = (int)-q; goto out; }
         }
     }
@@ -234,8 +248,9 @@ static double run_filling(const scene_run *r, const sand_sim *sim)
     int a = s->walls[0].axis;
     if (s->walls[1].axis != a) return NAN;
     /* Surfaces on the axis through the wall centres (the cake's axis). */
-    double lo = w0->x[a] < w1->x[a] ? w0->x[a] + w0->r : w1->x[a] + w1->r;
-    double hi = w0->x[a] < w1->x[a] ? w1->x[a] - w1->r : w0->x[a] - w0->r;
+    double r0 = w0->is_plane ? 0.0 : w0->r, r1 = w1->is_plane ? 0.0 : w1->r;  /* a plane: x is on it */
+    double lo = w0->x[a] < w1->x[a] ? w0->x[a] + r0 : w1->x[a] + r1;
+    double hi = w0->x[a] < w1->x[a] ? w1->x[a] - r1 : w0->x[a] - r0;
     if (!(hi > lo)) return NAN;
     sand_cylinder cyl = {{w0->x[0], w0->x[1], w0->x[2]}, {0, 0, 0}, s->geometry.cut_diameter, hi - lo};
     cyl.axis[a] = 1;
@@ -491,7 +506,7 @@ static int scene_run_files(const sand_scene *s, const char *dir, int progress)
         r.n_waiting = n;
         if (s->n_walls > 0) {
             memcpy(wall_x0, sand_sim_wall(sim, 0)->x, sizeof wall_x0);
-            wall_r = sand_sim_wall(sim, 0)->r;
+            wall_r = sand_sim_wall(sim, 0)->is_plane ? 0.0 : sand_sim_wall(sim, 0)->r;
         }
         if ((rc = sand_file_open(&r.f[RUN_RESPONSE], dir, "response.csv")) ||
             (rc = sand_sim_add_sampler(sim, sand_sim_dt(sim), run_response, &r)))
