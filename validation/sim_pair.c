@@ -8,11 +8,6 @@
 #include "val.h"
 #include "val_models.h"
 
-/* The simulator's walls are spheres; a flat is a wall sphere this large
- * (R differs from r1 by r1 / VAL_WALL_R, 6e-6 for 0.6 um: far below the
- * 1 % the collision cases allow). */
-#define VAL_WALL_R 10.0
-
 void val_simopt_init(val_simopt *o)
 {
     memset(o, 0, sizeof *o);
@@ -51,9 +46,10 @@ static int place(sand_sim *s, const sand_pair *p, double d, double v)
 {
     long rc;
     if (isinf(p->r2)) {
-        rc = sand_sim_add_wall(s, (double[3]){0, 0, 0}, NULL, VAL_WALL_R);
+        /* a flat: the plane x = 0 facing +x (R = r1, mu = m1 exactly) */
+        rc = sand_sim_add_plane(s, (double[3]){0, 0, 0}, (double[3]){1, 0, 0}, NULL);
         if (rc >= 0)
-            rc = sand_sim_add_grain(s, (double[3]){VAL_WALL_R + p->r1 + d, 0, 0},
+            rc = sand_sim_add_grain(s, (double[3]){p->r1 + d, 0, 0},
                                     (double[3]){-v, 0, 0}, NULL, p->r1);
     } else {
         /* centre-of-mass frame: grain velocities in the ratio of the masses */
