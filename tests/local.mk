@@ -23,7 +23,7 @@ check_PROGRAMS += tests/test-contact-invariants
 tests_test_contact_invariants_LDADD = $(TAP_LDADD)
 TESTS += tests/test-contact-invariants
 check_PROGRAMS += tests/test-sim-plane
-tests_test_sim_plane_LDADD = $(SIM_TEST_LDADD)
+tests_test_sim_plane_LDADD = $(SIM_TEST_LDADD) $(LIBCONFIG_LIBS)
 TESTS += tests/test-sim-plane
 TESTS += tests/test-sim-pair tests/test-sim-chain tests/test-contact \
 	tests/test-sim-energy tests/test-sim-dt tests/test-sim-order tests/test-sim-impact
@@ -37,8 +37,14 @@ TESTS += tests/test-build
 SCENE_TESTFILES = tests/data/bad-syntax.cfg tests/data/bad-unknown-key.cfg \
 	tests/data/bad-type.cfg tests/data/bad-range.cfg tests/data/bad-missing-file.cfg \
 	tests/data/bad-xyz-columns.cfg tests/data/bad-columns.xyz \
-	tests/data/good-file.cfg tests/data/two-grains.xyz
+	tests/data/good-file.cfg tests/data/two-grains.xyz \
+	tests/data/fuzz-xyz-count.xyz tests/data/fuzz-xyz-count.cfg \
+	tests/data/fuzz-xyz-bigcount.xyz tests/data/fuzz-xyz-nan.xyz tests/data/fuzz-newline.cfg
 EXTRA_DIST += $(SCENE_TESTFILES)
+# The fuzz harnesses (not built by make check; see tests/fuzz/README).
+EXTRA_DIST += tests/fuzz/README tests/fuzz/fuzz-common.h tests/fuzz/fuzz-scene.c \
+	tests/fuzz/fuzz-xyz.c tests/fuzz/fuzz-calib.c tests/fuzz/fuzz-ref-cli.sh \
+	tests/fuzz/scene.dict tests/fuzz/xyz.dict tests/fuzz/calib.dict
 check_PROGRAMS += tests/test-scene tests/test-output
 tests_test_scene_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
 tests_test_output_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)

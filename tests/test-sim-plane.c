@@ -145,7 +145,7 @@ static void turn(int body, unsigned ch, int axis, double T, double F, double t_r
 
 int main(void)
 {
-    tap_plan(30);
+    tap_plan(31);
     sand_material_preset("silica", &silica);
     double m = 4.0 / 3.0 * M_PI * r * r * r * silica.rho, I = 0.4 * m * r * r;
     sand_pair pf;
@@ -262,5 +262,31 @@ int main(void)
     tap_ok(o.rec.slips > 0 && o.s_max <= pc * (1 + 1e-9), "plane twisting slips at |phi| = phi_crit");
     tap_close(o.diss, pred, 1e-3, "plane twisting: dissipated = k_t phi_crit (theta - phi_crit)");
     tap_close(o.diss, q.diss, QUANT, "plane twisting = limit of the wall sphere");
+
+    /* ---- scenes: walls with radius = SAND_FLAT become planes facing the
+     * grains, at `gap` from the outermost grain surface along the axis ---- */
+    sand_scene sc;
+    const char *text = "geometry = { kind = \"chain\"; n = 3; radius = 0.6e-4; };\n"
+                       "walls = ( { radius = 1.0; at = \"-x\"; gap = 1e-7; }, "
+                       "{ radius = 1.0; at = \"+x\"; speed = 2.0; } );\n"
+                       "time = { duration = 1e-9; };\n";
+    int rc = sand_scene_parse(&sc, text, "inline", NULL, 0);
+    sand_sim *ss = NULL;
+    if (!rc) {
+        sc.walls[0].radius = SAND_FLAT;
+        sc.walls[1].radius = SAND_FLAT;
+        rc = sand_scene_build(&sc, &ss);
+    }
+    if (rc) tap_diag("scene: %s", sand_errmsg());
+    const sand_wall *w0 = ss ? sand_sim_wall(ss, 0) : NULL, *w1 = ss ? sand_sim_wall(ss, 1) : NULL;
+    double xmin = INFINITY, xmax = -INFINITY;
+    for (size_t i = 0; ss && i < sand_sim_grain_count(ss); i++) {
+        xmin = fmin(xmin, sand_sim_grain(ss, i)->x[0] - r);
+        xmax = fmax(xmax, sand_sim_grain(ss, i)->x[0] + r);
+    }
+    tap_ok(w0 && w1 && w0->is_plane && w1->is_plane && w0->normal[0] == 1.0 && w1->normal[0] == -1.0 &&
+               fabs(w0->x[0] - (xmin - 1e-7)) < 1e-16 && fabs(w1->x[0] - xmax) < 1e-16 && w1->v[0] == -2.0,
+           "scene walls radius = flat: planes facing the grains at the gap, moving towards them");
+    sand_sim_free(ss);
     return tap_done();
 }
