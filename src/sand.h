@@ -177,7 +177,8 @@ int sand_pair_vcrit_asperity(const sand_pair *p, double h_asp, double yield,
  * contacts present at t = 0 (formed silently: no asperity loss, no event,
  * tangential springs unstretched).
  *
- * Walls are spheres of any radius (PD08 uses 100 um "wall" grains) moving
+ * Walls are spheres of any radius (PD08 uses 100 um "wall" grains), or
+ * planes (sand_sim_add_plane: the limit of a sphere as its radius grows), moving
  * at a constant prescribed velocity: kinematic, never integrated, never
  * rotating; the force and torque the grains exert on each are recorded
  * every step, and the work the walls do enters the energy balance. */
