@@ -45,7 +45,7 @@ static const char *usage_text =
 "                       amplitude*omega; energy: the initial one), in [0, 1e-3]\n"
 "                       (default 0: equal to rtol)\n"
 "  --t-max S            time limit [s] (default 0: automatic)\n"
-"  --gap CM             initial gap before touch [cm] (default 0: delta0)\n"
+"  --gap CM             initial gap before touch [cm], at most 10 (default 0: delta0)\n"
 "collide:\n"
 "  --v CM/S             impact speed [cm/s] (required)\n"
 "vcrit:\n"
@@ -78,11 +78,18 @@ static void die_input(const char *opt, const char *fmt, ...)
     __attribute__((format(printf, 2, 3), noreturn));
 static void die_input(const char *opt, const char *fmt, ...)
 {
+    char msg[1024];
     va_list ap;
-    fprintf(stderr, "sand-ref: %s: ", opt);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
+    /* One line even when a value holds a newline: control characters as \xHH. */
+    fprintf(stderr, "sand-ref: ");
+    for (const char *q = opt; *q; q++)
+        fprintf(stderr, (unsigned char)*q < 0x20 ? "\\x%02x" : "%c", (unsigned char)*q);
+    fprintf(stderr, ": ");
+    for (const char *q = msg; *q; q++)
+        fprintf(stderr, (unsigned char)*q < 0x20 ? "\\x%02x" : "%c", (unsigned char)*q);
     fprintf(stderr, " (see sand-ref --help)\n");
     exit(2);
 }
@@ -216,7 +223,12 @@ static void parse(int argc, char **argv, options *o)
             if (!(o->atol >= 0 && o->atol <= 1e-3)) die_input(name, "must lie in [0, 1e-3] (got %g)", o->atol);
         }
         else if (IS("--t-max")) o->t_max = nonneg(name, NUM(), "s");
-        else if (IS("--gap")) o->gap = nonneg(name, NUM(), "cm");
+        else if (IS("--gap")) {
+            /* At most 10 cm (as in scene files): a gap of 1e300 cm is never crossed
+             * in floating point (-gap + v t == -gap) and the run never ends. */
+            o->gap = nonneg(name, NUM(), "cm");
+            if (o->gap > 10) die_input(name, "must be at most 10 cm (got %g)", o->gap);
+        }
         else if (IS("--v")) o->v = positive(name, NUM(), "cm/s");
         else if (IS("--vtol")) {
             o->vtol = NUM();

@@ -20,6 +20,28 @@ typedef struct scene_ctx {
     char dir[SAND_SCENE_PATH_MAX]; /* its directory, for relative paths */
 } scene_ctx;
 
+/* An error message on one line: control characters that came from the
+ * input (a newline inside a quoted string, a --set value) are written as
+ * \n, \t or \xHH. */
+static int scene_error(int code, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static int scene_error(int code, const char *fmt, ...)
+{
+    char raw[2048], out[2048];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(raw, sizeof raw, fmt, ap);
+    va_end(ap);
+    size_t k = 0;
+    for (const unsigned char *p = (const unsigned char *)raw; *p && k + 5 < sizeof out; p++) {
+        if (*p == '\n') k += (size_t)snprintf(out + k, sizeof out - k, "\\n");
+        else if (*p == '\t') k += (size_t)snprintf(out + k, sizeof out - k, "\\t");
+        else if (*p < 0x20 || *p == 0x7f) k += (size_t)snprintf(out + k, sizeof out - k, "\\x%02x", *p);
+        else out[k++] = (char)*p;
+    }
+    out[k] = '\0';
+    return sand_error(code, "%s", out);
+}
+
 /* The dotted path of a setting: geometry.r1, walls[0].radius. */
 static void setting_path(const config_setting_t *s, char *buf, size_t len)
 {
@@ -70,7 +92,7 @@ static int bad(const scene_ctx *c, const config_setting_t *s, const char *key,
     va_start(ap, fmt);
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
-    return sand_error(SAND_EINVAL, "%s: field '%s': %s", loc, full, what);
+    return scene_error(SAND_EINVAL, "%s: field '%s': %s", loc, full, what);
 }
 
 /* Every member of group g must be one of the NULL-terminated names. */
@@ -690,7 +712,7 @@ static int scene_apply_set(config_t *cfg, const char *set)
 {
     const char *eq = strchr(set, '=');
     if (!eq || eq == set)
-        return sand_error(SAND_EINVAL, "--set %s: expected key=value (dotted key, e.g. time.duration=1e-9)", set);
+        return scene_error(SAND_EINVAL, "--set %s: expected key=value (dotted key, e.g. time.duration=1e-9)", set);
     config_setting_t *g = config_root_setting(cfg);
     const char *p = set;
     while (p < eq) {
@@ -700,12 +722,12 @@ static int scene_apply_set(config_t *cfg, const char *set)
         size_t nlen = (size_t)((br ? br : end) - p);
         char name[64];
         if (!valid_key(p, nlen) || nlen >= sizeof name)
-            return sand_error(SAND_EINVAL, "--set %s: '%.*s' is not a key name", set, (int)(end - p), p);
+            return scene_error(SAND_EINVAL, "--set %s: '%.*s' is not a key name", set, (int)(end - p), p);
         memcpy(name, p, nlen);
         name[nlen] = '\0';
         int last = !dot;
         if (!config_setting_is_group(g))
-            return sand_error(SAND_EINVAL, "--set %s: field before '%s' is not a group", set, name);
+            return scene_error(SAND_EINVAL, "--set %s: field before '%s' is not a group", set, name);
         config_setting_t *m = config_setting_get_member(g, name);
         if (br) {
             /* name[k]: an element of an existing list. */
@@ -713,7 +735,7 @@ static int scene_apply_set(config_t *cfg, const char *set)
             long k = strtol(br + 1, &endp, 10);
             if (!m || !config_setting_is_aggregate(m) || endp[0] != ']' || endp + 1 != end || k < 0 ||
                 k >= config_setting_length(m) || last)
-                return sand_error(SAND_EINVAL, "--set %s: '%.*s' names no existing list element with fields",
+                return scene_error(SAND_EINVAL, "--set %s: '%.*s' names no existing list element with fields",
                                   set, (int)(end - p), p);
             g = config_setting_get_elem(m, (unsigned)k);
         } else if (last) {
@@ -722,16 +744,16 @@ static int scene_apply_set(config_t *cfg, const char *set)
             config_set_auto_convert(&tmp, 1);
             if (set_value(&tmp, eq + 1)) {
                 config_destroy(&tmp);
-                return sand_error(SAND_EINVAL, "--set %s: cannot read the value", set);
+                return scene_error(SAND_EINVAL, "--set %s: cannot read the value", set);
             }
             if (m) config_setting_remove(g, name);
             int rc = setting_copy(g, name, config_lookup(&tmp, "v"));
             config_destroy(&tmp);
-            if (rc) return sand_error(SAND_EINVAL, "--set %s: cannot store the value", set);
+            if (rc) return scene_error(SAND_EINVAL, "--set %s: cannot store the value", set);
         } else {
             if (!m) m = config_setting_add(g, name, CONFIG_TYPE_GROUP);
             if (!m || !config_setting_is_group(m))
-                return sand_error(SAND_EINVAL, "--set %s: field '%s' is not a group", set, name);
+                return scene_error(SAND_EINVAL, "--set %s: field '%s' is not a group", set, name);
             g = m;
         }
         p = end + 1;
@@ -758,7 +780,7 @@ int sand_scene_parse(sand_scene *s, const char *text, const char *source,
     config_init(&cfg);
     config_set_auto_convert(&cfg, 1);
     if (!config_read_string(&cfg, text)) {
-        int rc = sand_error(SAND_EINVAL, "%s:%d: %s", source, config_error_line(&cfg), config_error_text(&cfg));
+        int rc = scene_error(SAND_EINVAL, "%s:%d: %s", source, config_error_line(&cfg), config_error_text(&cfg));
         config_destroy(&cfg);
         return rc;
     }
@@ -770,7 +792,7 @@ int sand_scene_load(sand_scene *s, const char *path, const char *const *sets, in
     scene_ctx c = {path, ""};
     dir_of(path, c.dir, sizeof c.dir);
     FILE *fp = fopen(path, "r");
-    if (!fp) return sand_error(SAND_EIO, "%s: cannot open: %s", path, strerror(errno));
+    if (!fp) return scene_error(SAND_EIO, "%s: cannot open: %s", path, strerror(errno));
     config_t cfg;
     config_init(&cfg);
     config_set_auto_convert(&cfg, 1);
@@ -779,7 +801,7 @@ int sand_scene_load(sand_scene *s, const char *path, const char *const *sets, in
     fclose(fp);
     if (!ok) {
         const char *f = config_error_file(&cfg);
-        int rc = sand_error(SAND_EINVAL, "%s:%d: %s", f ? f : path, config_error_line(&cfg),
+        int rc = scene_error(SAND_EINVAL, "%s:%d: %s", f ? f : path, config_error_line(&cfg),
                             config_error_text(&cfg));
         config_destroy(&cfg);
         return rc;
@@ -797,7 +819,7 @@ int sand_scene_open(sand_scene *s, const char *name_or_path, const char *const *
     }
     FILE *fp = fopen(name_or_path, "r");
     if (!fp && errno == ENOENT && !strchr(name_or_path, '/') && !strchr(name_or_path, '.'))
-        return sand_error(SAND_EINVAL, "%s: no such scene file and no such built-in scene (see 'sand list')",
+        return scene_error(SAND_EINVAL, "%s: no such scene file and no such built-in scene (see 'sand list')",
                           name_or_path);
     if (fp) fclose(fp);
     return sand_scene_load(s, name_or_path, sets, n_sets);

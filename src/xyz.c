@@ -5,6 +5,7 @@
 #include "config.h"
 #include <errno.h>
 #include <inttypes.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -48,6 +49,7 @@ typedef struct {
 } xyz_prop;
 
 #define XYZ_MAX_PROPS 32
+#define XYZ_MAX_COLS 1000
 
 /* The value of Properties= on the comment line (NULL if absent). */
 static const char *xyz_properties(const char *line, char *buf, size_t len)
@@ -81,11 +83,13 @@ static int xyz_parse_props(const char *path, const char *spec, xyz_prop *pr, int
         char *cnt = strtok_r(NULL, ":", &save);
         char *endp;
         long c = cnt ? strtol(cnt, &endp, 10) : 0;
-        if (!type || !cnt || *endp || c < 1 || strlen(type) != 1 || !strchr("SRIL", type[0]) ||
+        /* At most XYZ_MAX_COLS per group: no int overflow in col, no huge allocation. */
+        if (!type || !cnt || *endp || c < 1 || c > XYZ_MAX_COLS || strlen(type) != 1 ||
+            !strchr("SRIL", type[0]) ||
             n == XYZ_MAX_PROPS)
             return sand_error(SAND_EINVAL,
-                              "%s:2: Properties: expected name:type:count triples (type S, R, I or L)",
-                              path);
+                              "%s:2: Properties: expected name:type:count triples (type S, R, I or L, "
+                              "count 1 to %d)", path, XYZ_MAX_COLS);
         snprintf(pr[n].name, sizeof pr[n].name, "%s", tok);
         pr[n].type = type[0];
         pr[n].ncol = (int)c;
@@ -159,9 +163,11 @@ int sand_xyz_read(const char *path, double default_radius, size_t *n_out,
         rc = sand_error(SAND_EINVAL, "%s:2: Properties: no radius:R:1 column and no default radius", path);
         goto out;
     }
-    g = calloc((size_t)n, sizeof *g);
+    /* The grain array grows with the lines read, so that a count line
+     * claiming 1e8 grains in a short file allocates nothing large. */
+    size_t g_cap = 0;
     tok = malloc((size_t)ncol * sizeof *tok);
-    if (!g || !tok) { rc = sand_error(SAND_ENOMEM, "%s: out of memory", path); goto out; }
+    if (!tok) { rc = sand_error(SAND_ENOMEM, "%s: out of memory", path); goto out; }
     for (long k = 0; k < n; k++) {
         long lineno = k + 3;
         if (!xyz_getline(fp, &line, &cap)) {
@@ -169,6 +175,15 @@ int sand_xyz_read(const char *path, double default_radius, size_t *n_out,
                             lineno, n);
             goto out;
         }
+        if ((size_t)k == g_cap) {
+            size_t nc = g_cap ? 2 * g_cap : 1024;
+            if (nc > (size_t)n) nc = (size_t)n;
+            sand_xyz_grain *ng = realloc(g, nc * sizeof *g);
+            if (!ng) { rc = sand_error(SAND_ENOMEM, "%s: out of memory", path); goto out; }
+            g = ng;
+            g_cap = nc;
+        }
+        memset(&g[k], 0, sizeof g[k]);
         int nt = 0;
         char *save = NULL;
         for (char *t = strtok_r(line, " \t\r\n", &save); t; t = strtok_r(NULL, " \t\r\n", &save)) {
@@ -186,12 +201,13 @@ int sand_xyz_read(const char *path, double default_radius, size_t *n_out,
             for (int c = 0; c < pr[q].ncol; c++) {
                 const char *t = tok[pr[q].first + c];
                 errno = 0;
-                if (pr[q].type == 'R') (void)strtod(t, &endp);
+                double x = 0;
+                if (pr[q].type == 'R') x = strtod(t, &endp);
                 else (void)strtol(t, &endp, 10);
-                if (endp == t || *endp || errno == ERANGE) {
+                if (endp == t || *endp || errno == ERANGE || !isfinite(x)) {
                     rc = sand_error(SAND_EINVAL, "%s:%ld: column '%s': expected %s, found '%s'",
                                     path, lineno, pr[q].name,
-                                    pr[q].type == 'R' ? "a number" : "an integer", t);
+                                    pr[q].type == 'R' ? "a finite number" : "an integer", t);
                     goto out;
                 }
             }

@@ -19,7 +19,7 @@ check() { # check DESCRIPTION COMMAND...
 
 BUILTINS="pair-flat pair-equal vibration chain50 ice-chain100 cake-compress cake-sound-rbd ccp-sound"
 BAD="bad-syntax bad-unknown-key bad-type bad-range bad-missing-file"
-echo "1..$((4 + 8 + 5 * 3 + 2 + 5 + 9 + 2 + 2 + 1 + 1))"
+echo "1..$((4 + 8 + 5 * 3 + 2 + 2 + 5 + 9 + 2 + 2 + 1 + 1))"
 
 # --- version, help, list ------------------------------------------------
 "$SAND" --version >"$TMP/v" 2>&1
@@ -61,6 +61,13 @@ done
 check "bad grains file: exit 2 and its file:line ($(head -n 1 "$TMP/e"))" \
     sh -c "test $rc -eq 2 && grep -q 'bad-columns.xyz:4: expected 5 columns' '$TMP/e'"
 check "bad grains file: no output written" test ! -e "$TMP/out-xyz"
+# Fuzz regressions (tests/fuzz/): a Properties count that overflowed, a newline in a string.
+"$SAND" run "$DATA/fuzz-xyz-count.cfg" --out "$TMP/out-fz1" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+check "fuzzed Properties count: exit 2, one line naming fuzz-xyz-count.xyz:2, nothing written ($(head -n 1 "$TMP/e"))" \
+    sh -c "test $rc -eq 2 && test \$(wc -l <'$TMP/e') -eq 1 && grep -q 'fuzz-xyz-count.xyz:2: Properties' '$TMP/e' && test ! -e '$TMP/out-fz1'"
+"$SAND" show "$DATA/fuzz-newline.cfg" >"$TMP/o" 2>"$TMP/e"; rc=$?
+check "newline inside a string: exit 2, one line naming its file:line ($(head -n 1 "$TMP/e"))" \
+    sh -c "test $rc -eq 2 && test \$(wc -l <'$TMP/e') -eq 1 && grep -q 'fuzz-newline.cfg:2: field .geometry.path.' '$TMP/e' && test ! -s '$TMP/o'"
 
 # --- other bad input ------------------------------------------------------
 "$SAND" run "$TMP/no-such.cfg" --out "$TMP/out-missing" >/dev/null 2>"$TMP/e"; rc=$?

@@ -270,16 +270,62 @@ static void test_allow_coarse(void)
            "time.allow_coarse must be a boolean: %s", sand_errmsg());
 }
 
+/* Inputs the fuzzers (tests/fuzz/) found, minimised: each is refused
+ * with a one-line message naming file:line, never a crash. */
+static void test_fuzz_regressions(void)
+{
+    static const struct {
+        const char *file, *line, *what;
+        double radius;
+    } xyz[] = {
+        /* a column count near LONG_MAX overflowed the int column total */
+        {"fuzz-xyz-count.xyz", ":2: ", "count 1 to 1000", 6e-5},
+        /* a count line claiming 1e8 grains allocated them all up front */
+        {"fuzz-xyz-bigcount.xyz", ":4: ", "expected 100000000 grain lines", 6e-5},
+        /* nan (and inf) positions were accepted */
+        {"fuzz-xyz-nan.xyz", ":3: ", "column 'pos': expected a finite number", 0},
+    };
+    for (size_t k = 0; k < sizeof xyz / sizeof *xyz; k++) {
+        char path[1100], want[1200];
+        data_path(path, sizeof path, xyz[k].file);
+        size_t n = 99;
+        sand_xyz_grain *g = (sand_xyz_grain *)&n;
+        int rc = sand_xyz_read(path, xyz[k].radius, &n, &g);
+        const char *msg = sand_errmsg();
+        snprintf(want, sizeof want, "%s%s", path, xyz[k].line);
+        tap_ok(rc == SAND_EINVAL && n == 0 && g == NULL && strncmp(msg, want, strlen(want)) == 0 &&
+                   strstr(msg, xyz[k].what) && !strchr(msg, '\n'),
+               "%s: refused: %s", xyz[k].file, msg);
+        if (rc == SAND_OK) free(g);
+    }
+    /* A newline inside a string value: the message escapes it. */
+    char path[1100], want[1200];
+    data_path(path, sizeof path, "fuzz-newline.cfg");
+    sand_scene s;
+    int rc = sand_scene_load(&s, path, NULL, 0);
+    const char *msg = sand_errmsg();
+    snprintf(want, sizeof want, "%s:%d: field 'geometry.path'", path, marked_line(path));
+    tap_ok(rc == SAND_EINVAL && strncmp(msg, want, strlen(want)) == 0 && strstr(msg, "no\\nsuch.xyz") &&
+               !strchr(msg, '\n'),
+           "fuzz-newline.cfg: one line: %s", msg);
+    const char *set[] = {"time.dur\nation=1"};
+    rc = sand_scene_open(&s, "pair-equal", set, 1);
+    msg = sand_errmsg();
+    tap_ok(rc == SAND_EINVAL && strstr(msg, "--set time.dur\\nation=1") && !strchr(msg, '\n'),
+           "a --set key with a newline: one line: %s", msg);
+}
+
 int main(void)
 {
     const char *top = getenv("top_srcdir");
     snprintf(srcdir, sizeof srcdir, "%s", top ? top : ".");
-    tap_plan(4 + 9 + 8 + 10 + 1 + 4);
+    tap_plan(4 + 9 + 8 + 10 + 1 + 4 + 5);
     test_builtins_round_trip();
     test_values_and_defaults();
     test_overrides();
     test_bad_files();
     test_file_geometry();
     test_allow_coarse();
+    test_fuzz_regressions();
     return tap_done();
 }
