@@ -6,7 +6,7 @@ dir=$(mktemp -d) || exit 1
 trap 'rm -rf "$dir"' EXIT
 n=0
 ok() { n=$((n + 1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; fi; }
-echo "1..9"
+echo "1..10"
 hdr='radius_um,v_crit_m_s,sigma_m_s,target,material,source'
 
 # expect_err NAME PATTERN: the last run exited 2 and said PATTERN
@@ -33,6 +33,12 @@ expect_err "unknown column" "col.csv:1: .*'colour'"
 printf '%s\n0.6,1.2,0.1,wall,silica,x\n' "$hdr" > "$dir/tgt.csv"
 "$c" --data "$dir/tgt.csv" >/dev/null 2>"$dir/err"; rc=$?
 expect_err "unknown target" "tgt.csv:2: field 'target'"
+
+# A line longer than the reader's buffer was read as two (the second with a wrong line number).
+long=$(printf '%01100d' 0)
+printf '%s\n0.6,1.2,0.1,flat,silica,%s\n0.6,1.2,0.1,flat,silica,x\n' "$hdr" "$long" > "$dir/long.csv"
+"$c" --data "$dir/long.csv" >/dev/null 2>"$dir/err"; rc=$?
+expect_err "over-long line" "long.csv:2: line longer than"
 
 "$c" --yield -3 >/dev/null 2>"$dir/err"; rc=$?
 expect_err "negative --yield" "option --yield"

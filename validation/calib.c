@@ -55,6 +55,12 @@ int calib_load(const char *path, calib_point **pts, size_t *n)
     *n = 0;
     while (fgets(buf, sizeof buf, f)) {
         line++;
+        /* A longer line would be read as two, the second with a wrong line number. */
+        if (!strchr(buf, '\n') && !feof(f)) {
+            rc = sand_error(SAND_EINVAL, "%s:%d: line longer than %d characters", path, line,
+                            (int)sizeof buf - 2);
+            goto done;
+        }
         char *s = buf;
         while (isspace((unsigned char)*s)) s++;
         if (*s == '#' || *s == 0) continue;
