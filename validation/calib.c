@@ -31,14 +31,14 @@ static int split(char *s, char **f, int max)
 }
 
 static int number(const char *path, int line, const char *field, const char *s,
-                  double *x)
+                  double max, double *x)
 {
     char *end;
     errno = 0;
     *x = strtod(s, &end);
-    if (end == s || *end || errno || !isfinite(*x) || *x <= 0)
-        return sand_error(SAND_EINVAL, "%s:%d: field '%s': expected a number > 0, got '%s'",
-                          path, line, field, s);
+    if (end == s || *end || errno || !isfinite(*x) || *x <= 0 || *x > max)
+        return sand_error(SAND_EINVAL, "%s:%d: field '%s': expected a number in (0, %g], got '%s'",
+                          path, line, field, max, s);
     return SAND_OK;
 }
 
@@ -94,9 +94,11 @@ int calib_load(const char *path, calib_point **pts, size_t *n)
         }
         calib_point *p = &(*pts)[*n];
         memset(p, 0, sizeof *p);
-        if ((rc = number(path, line, "radius_um", fld[0], &p->r)) ||
-            (rc = number(path, line, "v_crit_m_s", fld[1], &p->v)) ||
-            (rc = number(path, line, "sigma_m_s", fld[2], &p->sigma)))
+        /* Bounds as in scene files (grain radius <= 10 cm, speed <= 3e6 cm/s):
+         * a radius of 1e131 um made the v_crit root find see non-finite values. */
+        if ((rc = number(path, line, "radius_um", fld[0], 1e5, &p->r)) ||
+            (rc = number(path, line, "v_crit_m_s", fld[1], 3e4, &p->v)) ||
+            (rc = number(path, line, "sigma_m_s", fld[2], 3e4, &p->sigma)))
             goto done;
         p->r *= 1e-4;                            /* um -> cm */
         p->v *= 100;                             /* m/s -> cm/s */
@@ -141,7 +143,12 @@ int calib_vcrit(const calib_point *pt, double Y, double h, double *v)
     sand_pair p;
     int rc = point_pair(pt, Y, &p);
     if (rc) return rc;
-    return sand_pair_vcrit_asperity(&p, h, Y, v);
+    /* GSL's default handler aborts (the foundation's root find keeps it):
+     * a GSL error becomes this call's error code instead. */
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    rc = sand_pair_vcrit_asperity(&p, h, Y, v);
+    gsl_set_error_handler(old);
+    return rc;
 }
 
 struct root_arg { const calib_point *pt; double Y; int rc; };
