@@ -42,7 +42,7 @@ expect_err "over-long line" "long.csv:2: line longer than"
 
 # Fuzz regression (tests/fuzz/): a radius of 1e131 um aborted in GSL (exit 134, half a table written).
 "$c" --data "${top_srcdir:-.}/tests/data/fuzz-calib-radius.csv" >"$dir/out" 2>"$dir/err"; rc=$?
-expect_err "radius 1e131 um" "fuzz-calib-radius.csv:2: field 'radius_um': expected a number in (0, 1e+05]"
+expect_err "radius 1e131 um" "fuzz-calib-radius.csv:2: field 'radius_um': expected a number in (0, 100000]"
 [ ! -s "$dir/out" ]; ok $? "radius 1e131 um: nothing on standard output"
 
 "$c" --yield -3 >/dev/null 2>"$dir/err"; rc=$?
