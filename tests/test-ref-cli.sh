@@ -4,7 +4,7 @@
 REF=${top_builddir:-.}/sand-ref
 n=0
 fail=0
-echo "1..24"
+echo "1..26"
 ok() { n=$((n + 1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; fail=1; fi; }
 
 # expect_bad NAME-IN-MESSAGE ARGS...: exit 2, one stderr line containing NAME, no stdout.
@@ -39,6 +39,12 @@ expect_bad "--damp-fraction" vibrate --damp-fraction 1.5
 expect_bad "--vtol" vcrit --vtol 0
 expect_bad "--frobnicate" collide --v 10 --frobnicate 3
 expect_bad "--format" collide --v 10 --format xml
+# Fuzz regressions (tests/fuzz/fuzz-ref-cli.sh): a newline inside a value
+# stays on the message's one line; a gap of 1e300 cm ran for ever.
+expect_bad "--v" collide --v "$(printf '1\n2')"
+err=$(timeout 60 "$REF" collide --v 50 --gap 1e300 2>&1 >/dev/null); st=$?
+case "$err" in *--gap*"at most 10 cm"*) named=0 ;; *) named=1 ;; esac
+[ $st -eq 2 ] && [ $named -eq 0 ]; ok $? "sand-ref collide --v 50 --gap 1e300 -> exit 2 naming '--gap' (got $st: $err)"
 
 "$REF" --help | grep -q -- "--damp-fraction" ; ok $? "--help documents the options"
 out=$("$REF" collide --v 30 --format kv); st=$?
