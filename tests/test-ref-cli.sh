@@ -41,7 +41,9 @@ expect_bad "--frobnicate" collide --v 10 --frobnicate 3
 expect_bad "--format" collide --v 10 --format xml
 # Fuzz regressions (tests/fuzz/fuzz-ref-cli.sh): a newline inside a value
 # stays on the message's one line; a gap of 1e300 cm ran for ever.
-expect_bad "--v" collide --v "$(printf '1\n2')"
+err=$("$REF" collide --v "$(printf '1\n2')" 2>&1 >/dev/null); st=$?
+[ $st -eq 2 ] && [ "$(printf '%s\n' "$err" | wc -l)" -eq 1 ] && case "$err" in *"--v: '1\x0a2'"*) true ;; *) false ;; esac
+ok $? "sand-ref collide --v '1<newline>2' -> exit 2, one line (got $st: $err)"
 err=$(timeout 60 "$REF" collide --v 50 --gap 1e300 2>&1 >/dev/null); st=$?
 case "$err" in *--gap*"at most 10 cm"*) named=0 ;; *) named=1 ;; esac
 [ $st -eq 2 ] && [ $named -eq 0 ]; ok $? "sand-ref collide --v 50 --gap 1e300 -> exit 2 naming '--gap' (got $st: $err)"
