@@ -40,7 +40,7 @@ SCENE_TESTFILES = tests/data/bad-syntax.cfg tests/data/bad-unknown-key.cfg \
 	tests/data/good-file.cfg tests/data/two-grains.xyz \
 	tests/data/fuzz-xyz-count.xyz tests/data/fuzz-xyz-count.cfg \
 	tests/data/fuzz-xyz-bigcount.xyz tests/data/fuzz-xyz-nan.xyz tests/data/fuzz-newline.cfg \
-	tests/data/fuzz-calib-radius.csv
+	tests/data/fuzz-calib-radius.csv tests/data/fuzz-calib-tiny.csv
 EXTRA_DIST += $(SCENE_TESTFILES)
 # The fuzz harnesses (not built by make check; see tests/fuzz/README).
 EXTRA_DIST += tests/fuzz/README tests/fuzz/fuzz-common.h tests/fuzz/fuzz-scene.c \

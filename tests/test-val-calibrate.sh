@@ -6,7 +6,7 @@ dir=$(mktemp -d) || exit 1
 trap 'rm -rf "$dir"' EXIT
 n=0
 ok() { n=$((n + 1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; fi; }
-echo "1..12"
+echo "1..13"
 hdr='radius_um,v_crit_m_s,sigma_m_s,target,material,source'
 
 # expect_err NAME PATTERN: the last run exited 2 and said PATTERN
@@ -42,8 +42,10 @@ expect_err "over-long line" "long.csv:2: line longer than"
 
 # Fuzz regression (tests/fuzz/): a radius of 1e131 um aborted in GSL (exit 134, half a table written).
 "$c" --data "${top_srcdir:-.}/tests/data/fuzz-calib-radius.csv" >"$dir/out" 2>"$dir/err"; rc=$?
-expect_err "radius 1e131 um" "fuzz-calib-radius.csv:2: field 'radius_um': expected a number in (0, 100000]"
+expect_err "radius 1e131 um" "fuzz-calib-radius.csv:2: field 'radius_um': expected a number in \[0.001, 100000\]"
 [ ! -s "$dir/out" ]; ok $? "radius 1e131 um: nothing on standard output"
+"$c" --data "${top_srcdir:-.}/tests/data/fuzz-calib-tiny.csv" >"$dir/out" 2>"$dir/err"; rc=$?
+expect_err "radius 6.1e-301 um" "fuzz-calib-tiny.csv:2: field 'radius_um': expected a number in \\[0.001, 100000\\]"
 
 "$c" --yield -3 >/dev/null 2>"$dir/err"; rc=$?
 expect_err "negative --yield" "option --yield"

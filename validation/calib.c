@@ -31,14 +31,14 @@ static int split(char *s, char **f, int max)
 }
 
 static int number(const char *path, int line, const char *field, const char *s,
-                  double max, double *x)
+                  double min, double max, double *x)
 {
     char *end;
     errno = 0;
     *x = strtod(s, &end);
-    if (end == s || *end || errno || !isfinite(*x) || *x <= 0 || *x > max)
-        return sand_error(SAND_EINVAL, "%s:%d: field '%s': expected a number in (0, %g], got '%s'",
-                          path, line, field, max, s);
+    if (end == s || *end || errno || !isfinite(*x) || *x <= 0 || *x < min || *x > max)
+        return sand_error(SAND_EINVAL, "%s:%d: field '%s': expected a number in %s%g, %g], got '%s'",
+                          path, line, field, min > 0 ? "[" : "(", min, max, s);
     return SAND_OK;
 }
 
@@ -94,11 +94,12 @@ int calib_load(const char *path, calib_point **pts, size_t *n)
         }
         calib_point *p = &(*pts)[*n];
         memset(p, 0, sizeof *p);
-        /* Bounds as in scene files (grain radius <= 10 cm, speed <= 3e6 cm/s):
-         * a radius of 1e131 um made the v_crit root find see non-finite values. */
-        if ((rc = number(path, line, "radius_um", fld[0], 1e5, &p->r)) ||
-            (rc = number(path, line, "v_crit_m_s", fld[1], 3e4, &p->v)) ||
-            (rc = number(path, line, "sigma_m_s", fld[2], 3e4, &p->sigma)))
+        /* Radii from 1 nm to 10 cm (scene files: <= 10 cm), speeds up to 3e4 m/s
+         * (scene files: 3e6 cm/s): radii of 1e131 um and 6e-301 um made the
+         * v_crit root finds see non-finite values. */
+        if ((rc = number(path, line, "radius_um", fld[0], 1e-3, 1e5, &p->r)) ||
+            (rc = number(path, line, "v_crit_m_s", fld[1], 0, 3e4, &p->v)) ||
+            (rc = number(path, line, "sigma_m_s", fld[2], 0, 3e4, &p->sigma)))
             goto done;
         p->r *= 1e-4;                            /* um -> cm */
         p->v *= 100;                             /* m/s -> cm/s */
@@ -183,13 +184,15 @@ int calib_root(const calib_point *pt, double Y, double *h)
     }
     gsl_function F = {root_fn, &q};
     gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-    gsl_root_fsolver_set(s, &F, lo, hi);
-    int status = GSL_CONTINUE;
+    /* A GSL error (a non-finite v_crit) is a return code here, not an abort. */
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    int status = gsl_root_fsolver_set(s, &F, lo, hi) ? GSL_EBADFUNC : GSL_CONTINUE;
     for (int it = 0; it < 200 && status == GSL_CONTINUE; it++) {
-        gsl_root_fsolver_iterate(s);
+        if (gsl_root_fsolver_iterate(s)) { status = GSL_EBADFUNC; break; }
         status = gsl_root_test_interval(gsl_root_fsolver_x_lower(s),
                                         gsl_root_fsolver_x_upper(s), 1e-14, 0);
     }
+    gsl_set_error_handler(old);
     *h = exp(gsl_root_fsolver_root(s));
     gsl_root_fsolver_free(s);
     if (q.rc) return q.rc;
