@@ -24,11 +24,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     text[size] = '\0';
     const char *sets[MAX_SETS];
     int n_sets = 0;
-    size_t scene_len = size;
     char *sep = strstr(text, "\n%%\n");
     if (sep) {
-        scene_len = (size_t)(sep - text) + 1;
-        *sep = '\0';
+        sep[1] = '\0'; /* the scene keeps its last newline */
         for (char *p = sep + 4; *p && n_sets < MAX_SETS;) {
             char *nl = strchr(p, '\n');
             if (nl) *nl = '\0';
@@ -43,7 +41,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     char path[256], xpath[256];
     fuzz_file("g.xyz", (const uint8_t *)xyz, sizeof xyz - 1, xpath, sizeof xpath);
     fuzz_file("scene.cfg", (const uint8_t *)text, strlen(text), path, sizeof path);
-    (void)scene_len;
 
     sand_scene *s = calloc(1, sizeof *s), *t = calloc(1, sizeof *t);
     if (sand_scene_load(s, path, sets, n_sets) == SAND_OK) {
