@@ -59,16 +59,21 @@ int sand_pair_vcrit_asperity(const sand_pair *p, double h_asp, double yield,
             return sand_error(SAND_ENOCONV, "no bouncing below 1e12 cm/s: h_asp too large");
     }
     gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-    gsl_root_fsolver_set(s, &f, lo, hi);
-    int status = GSL_CONTINUE;
+    if (!s) return sand_error(SAND_ENOMEM, "out of memory for the root finder");
+    /* GSL's default handler aborts; errors come back as return codes. */
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    int status = gsl_root_fsolver_set(s, &f, lo, hi);
+    if (status == GSL_SUCCESS) status = GSL_CONTINUE;
     for (int it = 0; it < 200 && status == GSL_CONTINUE; it++) {
-        gsl_root_fsolver_iterate(s);
+        if ((status = gsl_root_fsolver_iterate(s)) != GSL_SUCCESS) break;
         lo = gsl_root_fsolver_x_lower(s);
         hi = gsl_root_fsolver_x_upper(s);
         status = gsl_root_test_interval(lo, hi, 0, 1e-14);
     }
     *v = gsl_root_fsolver_root(s);
     gsl_root_fsolver_free(s);
-    return status == GSL_SUCCESS ? SAND_OK
-        : sand_error(SAND_ENOCONV, "critical velocity root find did not converge");
+    gsl_set_error_handler(old);
+    return status == GSL_SUCCESS && isfinite(*v) ? SAND_OK
+        : sand_error(SAND_ENOCONV, "critical velocity root find did not converge (%s)",
+                     gsl_strerror(status));
 }

@@ -453,7 +453,7 @@ static int parse_walls(const scene_ctx *c, const config_setting_t *root, sand_sc
         int at = 0;
         W->gap = 0;
         W->speed = 0;
-        if ((rc = get_radius(c, w, "radius", 1, 0, &W->radius)) ||
+        if ((rc = get_radius(c, w, "radius", 1, 1, &W->radius)) ||
             (rc = get_enum(c, w, "at", 1, wall_at_names, &at)) ||
             (rc = get_double(c, w, "gap", 0, 0, 1, 10.0, 1, "a surface gap >= 0 cm", &W->gap)) ||
             (rc = get_double(c, w, "speed", 0, -3e6, 1, 3e6, 1,

@@ -19,7 +19,7 @@ check() { # check DESCRIPTION COMMAND...
 
 BUILTINS="pair-flat pair-equal vibration chain50 ice-chain100 cake-compress cake-sound-rbd ccp-sound"
 BAD="bad-syntax bad-unknown-key bad-type bad-range bad-missing-file"
-echo "1..$((4 + 8 + 5 * 3 + 2 + 2 + 5 + 9 + 2 + 2 + 1 + 1))"
+echo "1..$((4 + 8 + 5 * 3 + 2 + 2 + 5 + 9 + 2 + 2 + 1 + 1 + 2))"
 
 # --- version, help, list ------------------------------------------------
 "$SAND" --version >"$TMP/v" 2>&1
@@ -182,5 +182,14 @@ fi
     --set channels.asperity.h=1e-8 >"$TMP/mod.cfg" 2>"$TMP/e"
 check "--set values appear in the shown scene" \
     sh -c "grep -q 'speed = 25.0;' '$TMP/mod.cfg' && grep -q 'h = 1e-8;' '$TMP/mod.cfg'"
+
+# A flat wall (a plane) in a scene file: shown as "flat", read back, run.
+"$SAND" show ccp-sound --set 'walls[0].radius=flat' >"$TMP/flat.cfg" 2>"$TMP/e"
+"$SAND" show "$TMP/flat.cfg" >"$TMP/flat2.cfg" 2>>"$TMP/e"
+check "a wall radius \"flat\" is shown as such and reads back the same" \
+    sh -c "grep -q 'radius = \"flat\";' '$TMP/flat.cfg' && cmp -s '$TMP/flat.cfg' '$TMP/flat2.cfg'"
+"$SAND" run "$TMP/flat.cfg" --set time.duration=4e-9 --quiet --out "$TMP/flat-out" 2>"$TMP/e"; rc=$?
+check "a scene with a flat wall runs (exit $rc) and writes its series" \
+    sh -c "test $rc -eq 0 && test -s '$TMP/flat-out/series.csv'"
 
 test "$failed" -eq 0

@@ -43,5 +43,5 @@ check_PROGRAMS += tests/test-val-calibrate
 tests_test_val_calibrate_SOURCES = tests/test-val-calibrate.c
 tests_test_val_calibrate_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/validation
 tests_test_val_calibrate_LDADD = validation/libval.a src/libsand.a $(GSL_LIBS) -lm
-TESTS += tests/test-val-calibrate tests/test-val-calibrate.sh
-EXTRA_DIST += tests/test-val-calibrate.sh
+TESTS += tests/test-val-calibrate tests/test-val-calibrate-cli.sh
+EXTRA_DIST += tests/test-val-calibrate-cli.sh
