@@ -299,7 +299,7 @@ static void test_xyz(const char *dir)
     } bad[] = {
         {"x\n", ":1: expected the number of grains"},
         {"2\nProperties=id:I:1:pos:R:3\n0 0 0 0\n", ":4: expected 2 grain lines"},
-        {"1\nProperties=id:I:1:pos:R:3\n0 0 zero 0\n", ":3: column 'pos': expected a number, found 'zero'"},
+        {"1\nProperties=id:I:1:pos:R:3\n0 0 zero 0\n", ":3: column 'pos': expected a finite number, found 'zero'"},
         {"1\nProperties=id:I:1:pos:R:3\n0 0 0\n", ":3: expected 4 columns, found 3"},
         {"1\nProperties=id:I:1:radius:R:1\n0 1e-4\n", ":2: Properties: expected a column group pos:R:3"},
         {"1\nProperties=pos:R:3:radius:R:1\n0 0 0 -1\n", ":3: column 'radius': expected a radius > 0"},
