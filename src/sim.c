@@ -331,7 +331,7 @@ static int resolution_check(const sand_sim *s)
     const spp_error *t = euler ? err_euler : err_verlet;
     int exact;
     double err = spp_measured_error(t, spp, &exact), err_floor = spp_measured_error(t, floor_spp, &exact);
-    char at[96];
+    char at[160];
     if (isnan(err)) {
         /* coarser than the finest row that still sticks */
         size_t k = 0;
