@@ -1,5 +1,5 @@
 /* plastic.c — energy dissipated by flattening surface asperities at the
- * first contact (PD08 sect. 2.3, after Tsai et al. 1990). */
+ * first contact (PD08 sect. 2.2, after Tsai et al. 1990). */
 #include "config.h"
 #include <math.h>
 #include <gsl/gsl_errno.h>

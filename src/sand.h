@@ -592,7 +592,7 @@ typedef struct sand_scene {
         double h_asp;          /* asperity: deformed volume per area [cm] */
         double yield;          /* asperity: yield strength [dyn/cm^2] */
         double damp_removed;   /* damping: fraction removed ... */
-        double damp_periods;   /* ... in this many periods (PD08 sect. 2.4) */
+        double damp_periods;   /* ... in this many periods (PD08 sect. 2.3) */
         double damp_c;         /* damping constant [g/s]; > 0 overrides the rule */
     } channels;
     struct {

@@ -614,7 +614,7 @@ static void scene_defaults(sand_scene *sc)
     strcpy(sc->material_preset, "silica");
     sc->channels.normal = sc->channels.roll = sc->channels.slide = sc->channels.twist = 1;
     sc->channels.damping = 1;
-    sc->channels.damp_removed = 0.95; /* PD08 sect. 2.4: 95 % ... */
+    sc->channels.damp_removed = 0.95; /* PD08 sect. 2.3: 95 % ... */
     sc->channels.damp_periods = 100;  /* ... in about 100 periods */
     sc->time.steps_per_period = SAND_STEPS_PER_PERIOD_DEFAULT;
     sc->time.integrator = SAND_INT_VERLET;

@@ -32,7 +32,7 @@ sand_sim *sand_sim_alloc(const sand_material *m)
     s->h_asp = 0.0;
     s->yield = m->yield;
     s->damp_c = -1.0;
-    s->damp_removed = 0.95;   /* PD08 sect. 2.4: 95 % in 100 periods */
+    s->damp_removed = 0.95;   /* PD08 sect. 2.3: 95 % in 100 periods */
     s->damp_periods = 100.0;
     s->integ = SAND_INT_VERLET;
     s->steps_per_period = SAND_STEPS_PER_PERIOD_DEFAULT;

@@ -1,5 +1,5 @@
 # TAP unit tests: one test-*.c per src/ module.
-noinst_HEADERS += tests/tap.h
+noinst_HEADERS += tests/tap.h tests/turn.h
 TAP_LDADD = src/libsand.a $(GSL_LIBS) -lm
 
 check_PROGRAMS += tests/test-material tests/test-jkr tests/test-plastic

@@ -284,7 +284,7 @@ static void damping(void)
     sand_sim_prepare(s);
     double c = sand_sim_pair_damping(s, 0, 1, 0), dt = sand_sim_dt(s);
     double c_want = sand_pair_damping(&p, 0.95, 100);
-    tap_close(c, c_want, 1e-15, "damping constant: the 95 % in 100 periods rule (PD08 sect. 2.4)");
+    tap_close(c, c_want, 1e-15, "damping constant: the 95 % in 100 periods rule (PD08 sect. 2.3)");
     sand_sim_step(s);
     const sand_grain *g1 = sand_sim_grain(s, 0), *g2 = sand_sim_grain(s, 1);
     const sand_contact *q = sand_sim_contact(s, 0);

@@ -12,44 +12,15 @@
 #include <string.h>
 #include "sand.h"
 #include "tap.h"
+#include "turn.h"
 
 static sand_material silica;
 static const double r = 0.6e-4;
-
-typedef struct {
-    int slips;
-    double E_slips;
-    double t_first;
-    sand_event_kind kind;
-} slip_rec;
-
-static int on_slip(const sand_sim *s, const sand_event *ev, void *ctx)
-{
-    slip_rec *q = ctx;
-    (void)s;
-    if (ev->kind != q->kind) return 0;
-    if (q->slips == 0) q->t_first = ev->t;
-    q->slips++;
-    q->E_slips += ev->energy;
-    return 0;
-}
-
-typedef struct {
-    double s_max;      /* largest spring displacement seen (|xi|, |zeta|, |phi|) */
-    double theta;      /* rotation angle from the external work / T */
-    double u;          /* grain displacement along y */
-    double diss;       /* dissipated in the channel (energy bookkeeping) */
-    double Eerr;       /* energy balance residual / scale */
-    slip_rec rec;
-    uint64_t other_slips;
-    sand_pair p;
-} run_out;
 
 /* Channel ch (with the normal force); torque T about axis and a force F
  * along y on the grain's centre; run t_run. */
 static void turn(unsigned ch, int axis, double T, double F, double t_run, run_out *o)
 {
-    memset(o, 0, sizeof *o);
     sand_sim *s = sand_sim_alloc(&silica);
     sand_sim_set_channels(s, SAND_CH_NORMAL | ch);
     sand_pair p;
@@ -58,35 +29,7 @@ static void turn(unsigned ch, int axis, double T, double F, double t_run, run_ou
     double x1[3] = {0, 0, 0}, x2[3] = {2 * r - p.delta0, 0, 0};
     sand_sim_add_grain(s, x1, NULL, NULL, r);
     sand_sim_add_wall(s, x2, NULL, r);
-    double tq[3] = {0, 0, 0}, fo[3] = {0, F, 0};
-    tq[axis] = T;
-    sand_sim_set_grain_load(s, 0, fo, tq);
-    o->rec.kind = ch == SAND_CH_ROLL ? SAND_EV_ROLL : ch == SAND_CH_SLIDE ? SAND_EV_SLIDE : SAND_EV_TWIST;
-    o->rec.t_first = NAN;
-    sand_sim_add_observer(s, SAND_EV_MASK_ALL, on_slip, &o->rec);
-    sand_sim_prepare(s);
-    o->p = *sand_sim_pair(s, 0, 0, 1);
-    sand_energy e;
-    sand_sim_energy(s, &e);
-    double E0 = e.total;
-    while (sand_sim_time(s) < t_run) {
-        if (sand_sim_step(s)) { tap_diag("run: %s", sand_errmsg()); break; }
-        const sand_contact *c = sand_sim_contact(s, 0);
-        if (!c) break;
-        double m = ch == SAND_CH_ROLL ? sqrt(c->xi[0] * c->xi[0] + c->xi[1] * c->xi[1] + c->xi[2] * c->xi[2])
-                 : ch == SAND_CH_SLIDE ? sqrt(c->zeta[0] * c->zeta[0] + c->zeta[1] * c->zeta[1] + c->zeta[2] * c->zeta[2])
-                 : fabs(c->phi);
-        if (m > o->s_max) o->s_max = m;
-    }
-    sand_sim_energy(s, &e);
-    o->u = sand_sim_grain(s, 0)->x[1];
-    o->theta = (e.work_external - F * o->u) / T;
-    o->diss = ch == SAND_CH_ROLL ? e.diss_roll : ch == SAND_CH_SLIDE ? e.diss_slide : e.diss_twist;
-    o->Eerr = (e.total - E0) / e.scale;
-    sand_counts cn;
-    sand_sim_counts(s, &cn);
-    o->other_slips = cn.roll_slips + cn.slide_slips + cn.twist_slips - (uint64_t)o->rec.slips;
-    sand_sim_free(s);
+    turn_run(s, ch, axis, T, F, t_run, o);
 }
 
 int main(void)

@@ -1,4 +1,4 @@
-/* test-plastic.c — the asperity model of PD08 sect. 2.3 (eqs. 4-10). */
+/* test-plastic.c — the asperity model of PD08 sect. 2.2 (eqs. 4-10). */
 #include "config.h"
 #include <math.h>
 #include "sand.h"

@@ -49,7 +49,7 @@ int main(void)
     sand_pair p3 = pair_of(3e-4, 3e-4);
     tap_close(ref_vcrit(&p3, 0, 0) / v_eq[0], pow(1.5e-4 / R6, -5.0 / 6.0), 1e-6, "v_crit(3)/v_crit(0.6) = (R ratio)^(-5/6)");
 
-    /* Damping "95 % in 100 periods" (PD08 sect. 2.4). To first order in c
+    /* Damping "95 % in 100 periods" (PD08 sect. 2.3). To first order in c
      * the damping removes I = c int v^2 dt along the undamped critical path
      * (touch -> max -> pull-off), so v_d^2 = v_c^2 + 2 I / mu; the next order
      * is (I/E_hyst)^2 relative in energy, half of that in speed. */
@@ -66,13 +66,13 @@ int main(void)
     tap_close(v_d, v_pred, tol, "damped v_crit vs first-order perturbation (tol (I/E)^2/2)");
     double change = v_d / v_eq[0] - 1;
     tap_diag("pure JKR, 0.6 um equal grains: damping (95%% in 100 periods) raises v_crit by %.3f %% "
-             "(I/E_hyst = %.4f): MORE than the 1 %% PD08 sect. 2.4 implies", 100 * change, I / Eh);
+             "(I/E_hyst = %.4f): MORE than the 1 %% PD08 sect. 2.3 implies", 100 * change, I / Eh);
     tap_ok(change > 0, "damping raises v_crit (it removes energy before pull-off)");
 
     /* With the asperities calibrated to v_crit = 1.2 m/s for 0.6 um on a flat
      * (Poppe et al. 2000; E_asp is linear in h_asp, so h_asp follows in
      * closed form from E_in - E_asp(E_in) = E_hyst), the damping changes
-     * v_crit by less than 1 % (PD08 sect. 2.4). */
+     * v_crit by less than 1 % (PD08 sect. 2.3). */
     sand_pair pf = pair_of(0.6e-4, SAND_FLAT);
     indep qf;
     indep_init(&qf, &pf);

@@ -91,10 +91,10 @@ static void test_values_and_defaults(void)
     tap_ok(s.geometry.r1 == 0.6e-4 && s.geometry.r2 == 1e-4 && s.geometry.speed == 120.0 &&
                s.time.duration == 2e-8,
            "numbers read as written (the integer 120 as the float 120.0)");
-    /* Defaults stated in PD08 sect. 2.4 and in sand.h. */
+    /* Defaults stated in PD08 sect. 2.3 and in sand.h. */
     tap_ok(s.channels.damping && s.channels.damp_removed == 0.95 && s.channels.damp_periods == 100 &&
                s.channels.damp_c == 0,
-           "default damping: 95 %% in 100 periods (PD08 sect. 2.4)");
+           "default damping: 95 %% in 100 periods (PD08 sect. 2.3)");
     tap_ok(s.time.steps_per_period == SAND_STEPS_PER_PERIOD_DEFAULT && s.time.dt == 0 &&
                s.time.integrator == SAND_INT_VERLET,
            "default time step: SAND_STEPS_PER_PERIOD_DEFAULT per period, velocity Verlet");

@@ -1,5 +1,5 @@
 /* test-sim-chain.c — the pulse along a chain of 50 grains of 0.6 um silica
- * (PD08 sect. 4.2.2) against the analytic sound speed (PD08 eq. 28).
+ * (PD08 sect. 3.2.2) against the analytic sound speed (PD08 eq. 28).
  *
  * Arrival (as in validation/cases_sim.c): the first time a grain's
  * displacement from equilibrium exceeds 10 % of the first grain's initial

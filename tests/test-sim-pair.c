@@ -196,7 +196,7 @@ int main(void)
     tap_close(Tsim, p.period, 2e-3, "vibration period vs 2 pi sqrt(mu/k_n)");
     tap_close(Tsim, vib.period, 1.5e-3, "vibration period vs reference");
 
-    /* 9: damped decay, 95 % in 100 periods (PD08 sect. 2.4). The reference
+    /* 9: damped decay, 95 % in 100 periods (PD08 sect. 2.3). The reference
      * gives the fraction left at its 100th turning point. Tolerance 5e-3
      * of that fraction: Verlet's energy fluctuation (omega dt)^2/8 = 2e-3
      * relative, and the damping force evaluated at the half-step velocity. */

@@ -17,6 +17,7 @@
 #include "sand.h"
 #include "sandref.h"
 #include "tap.h"
+#include "turn.h"
 
 static sand_material silica;
 static const double r = 0.6e-4;
@@ -82,33 +83,10 @@ static double threshold(int body, double lo, double hi)
     return 0.5 * (lo + hi);
 }
 
-typedef struct {
-    int slips;
-    double E_slips;
-    sand_event_kind kind;
-} slip_rec;
-
-static int on_slip(const sand_sim *s, const sand_event *ev, void *ctx)
-{
-    slip_rec *q = ctx;
-    (void)s;
-    if (ev->kind != q->kind) return 0;
-    q->slips++;
-    q->E_slips += ev->energy;
-    return 0;
-}
-
-typedef struct {
-    double s_max, theta, u, diss, Eerr;
-    slip_rec rec;
-    sand_pair p;
-} run_out;
-
 /* test-contact.c's turn(), on the body: the grain at JKR equilibrium on
  * it, torque T about axis and force F along y on the grain; run t_run. */
 static void turn(int body, unsigned ch, int axis, double T, double F, double t_run, run_out *o)
 {
-    memset(o, 0, sizeof *o);
     sand_sim *s = sand_sim_alloc(&silica);
     sand_sim_set_channels(s, SAND_CH_NORMAL | ch);
     sand_pair p;
@@ -116,31 +94,7 @@ static void turn(int body, unsigned ch, int axis, double T, double F, double t_r
     double x1[3] = {0, 0, 0};
     sand_sim_add_grain(s, x1, NULL, NULL, r);
     add_body(s, body, r - p.delta0, NULL);
-    double tq[3] = {0, 0, 0}, fo[3] = {0, F, 0};
-    tq[axis] = T;
-    sand_sim_set_grain_load(s, 0, fo, tq);
-    o->rec.kind = ch == SAND_CH_ROLL ? SAND_EV_ROLL : ch == SAND_CH_SLIDE ? SAND_EV_SLIDE : SAND_EV_TWIST;
-    sand_sim_add_observer(s, SAND_EV_MASK_ALL, on_slip, &o->rec);
-    if (sand_sim_prepare(s)) { tap_diag("prepare: %s", sand_errmsg()); sand_sim_free(s); return; }
-    o->p = *sand_sim_pair(s, 0, 0, 1);
-    sand_energy e;
-    sand_sim_energy(s, &e);
-    double E0 = e.total;
-    while (sand_sim_time(s) < t_run) {
-        if (sand_sim_step(s)) { tap_diag("run: %s", sand_errmsg()); break; }
-        const sand_contact *c = sand_sim_contact(s, 0);
-        if (!c) break;
-        double m = ch == SAND_CH_ROLL ? sqrt(c->xi[0] * c->xi[0] + c->xi[1] * c->xi[1] + c->xi[2] * c->xi[2])
-                 : ch == SAND_CH_SLIDE ? sqrt(c->zeta[0] * c->zeta[0] + c->zeta[1] * c->zeta[1] + c->zeta[2] * c->zeta[2])
-                 : fabs(c->phi);
-        if (m > o->s_max) o->s_max = m;
-    }
-    sand_sim_energy(s, &e);
-    o->u = sand_sim_grain(s, 0)->x[1];
-    o->theta = (e.work_external - F * o->u) / T;
-    o->diss = ch == SAND_CH_ROLL ? e.diss_roll : ch == SAND_CH_SLIDE ? e.diss_slide : e.diss_twist;
-    o->Eerr = (e.total - E0) / e.scale;
-    sand_sim_free(s);
+    turn_run(s, ch, axis, T, F, t_run, o);
 }
 
 int main(void)

@@ -124,14 +124,14 @@ static int case_chain50(val_ctx *c, val_row *r)
 {
     (void)c;
     return chain_case(r, "cs-chain50-analytic", "sound speed, chain of 50 x 0.6 um silica (normal spring)",
-                      "silica", 0.6 * UM, 50, 0, 503, 1, "PD08 sect. 4.2.1 quotes 503: one unit of the last digit (rounded or truncated)");
+                      "silica", 0.6 * UM, 50, 0, 503, 1, "PD08 sect. 3.2.1 quotes 503: one unit of the last digit (rounded or truncated)");
 }
 
 static int case_chain_inf(val_ctx *c, val_row *r)
 {
     (void)c;
     return chain_case(r, "cs-chain-inf-analytic", "sound speed, infinite chain of 0.6 um silica",
-                      "silica", 0.6 * UM, INFINITY, 0, 513, 1, "PD08 sect. 4.2.1 quotes 513: one unit of the last digit (rounded or truncated)");
+                      "silica", 0.6 * UM, INFINITY, 0, 513, 1, "PD08 sect. 3.2.1 quotes 513: one unit of the last digit (rounded or truncated)");
 }
 
 static int case_chain_roll(val_ctx *c, val_row *r)
@@ -140,21 +140,21 @@ static int case_chain_roll(val_ctx *c, val_row *r)
     /* PD08 says "1.2 um silica grains": the diameter; r0 = 0.6 um gives
      * its 16.5 m/s, r0 = 1.2 um would give 11.7 m/s. n = 50 as its chain. */
     return chain_case(r, "cs-roll50-analytic", "sound speed, rolling spring, chain of 50 x 0.6 um silica",
-                      "silica", 0.6 * UM, 50, 1, 16.5, 0.1, "PD08 sect. 4.2.3 quotes 16.5: one unit of the last digit (rounded or truncated)");
+                      "silica", 0.6 * UM, 50, 1, 16.5, 0.1, "PD08 sect. 3.2.3 quotes 16.5: one unit of the last digit (rounded or truncated)");
 }
 
 static int case_ice100(val_ctx *c, val_row *r)
 {
     (void)c;
     return chain_case(r, "cs-ice100-analytic", "sound speed, chain of 100 x 0.1 um ice (normal spring)",
-                      "ice", 0.1 * UM, 100, 0, 885, 1, "PD08 sect. 4.2.3 quotes 885: one unit of the last digit (rounded or truncated)");
+                      "ice", 0.1 * UM, 100, 0, 885, 1, "PD08 sect. 3.2.3 quotes 885: one unit of the last digit (rounded or truncated)");
 }
 
 static int case_ice100_roll(val_ctx *c, val_row *r)
 {
     (void)c;
     return chain_case(r, "cs-ice100-roll-analytic", "sound speed, rolling spring, chain of 100 x 0.1 um ice",
-                      "ice", 0.1 * UM, 100, 1, 250, 10, "PD08 sect. 4.2.3 quotes 250 (2 digits): one unit of the last digit");
+                      "ice", 0.1 * UM, 100, 1, 250, 10, "PD08 sect. 3.2.3 quotes 250 (2 digits): one unit of the last digit");
 }
 
 /* The paper's eq. 3 as printed against its quoted 0.18 m/s, and the

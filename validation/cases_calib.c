@@ -126,7 +126,7 @@ static int case_area(val_ctx *c, val_row *r)
     val_check(r, "calib_area_fraction", calib_area_fraction(f->h, 1e-7), r->analytic, r->tol);
     r->paper = 0.02;
     r->paper_tol = 0.01;
-    snprintf(r->paper_tol_source, sizeof r->paper_tol_source, "PD08 sect. 2.3: \"only about 2 %%\", read as 1-3 %%");
+    snprintf(r->paper_tol_source, sizeof r->paper_tol_source, "PD08 sect. 2.2: \"only about 2 %%\", read as 1-3 %%");
     if (!val_check_paper(r, "fitted h_asp as area fraction", r->analytic)) {
         /* What the paper's 2 % would give. */
         calib_point q = {.r = 0.6e-4, .flat = 1};

@@ -157,7 +157,7 @@ static int case_decay(val_ctx *c, val_row *r)
     silica(&p, 0.6 * UM, 0.6 * UM);
     r->analytic = 0.05;
     snprintf(r->formula, sizeof r->formula,
-             "E(t) = E0 exp(-c t / mu), c = mu ln(20) / (100 T) (PD08 sect. 2.4, sand_pair_damping)");
+             "E(t) = E0 exp(-c t / mu), c = mu ln(20) / (100 T) (PD08 sect. 2.3, sand_pair_damping)");
     double A = 0.01 * p.delta0;
     double cdamp = sand_pair_damping(&p, 0.95, 100);
     sandref_config cfg;
@@ -180,7 +180,7 @@ static int case_decay(val_ctx *c, val_row *r)
     val_check(r, "simulated fraction left", r->simulated, isfinite(r->reference) ? r->reference : r->analytic, r->tol);
     r->paper = 0.05;
     r->paper_tol = 0.0;
-    snprintf(r->paper_tol_source, sizeof r->paper_tol_source, "PD08 sect. 2.4 defines the damping by this number");
+    snprintf(r->paper_tol_source, sizeof r->paper_tol_source, "PD08 sect. 2.3 defines the damping by this number");
     /* The series for the report: 0.1 delta0, 100 periods, both models. */
     if (!c->quick) {
         val_file f;
@@ -199,7 +199,7 @@ static int case_decay(val_ctx *c, val_row *r)
     return 0;
 }
 
-/* v_crit with and without damping. PD08 sect. 2.4: "not influenced at
+/* v_crit with and without damping. PD08 sect. 2.3: "not influenced at
  * all ... because the plastic deformation of asperities dissipates nearly
  * the entire collision energy". The < 1 % is the paper's claim (a
  * finding if not met); the code check is simulator vs reference. */
@@ -238,7 +238,7 @@ static int vcrit_damping(val_ctx *c, val_row *r, const char *id, int asperity)
     r->paper = 0;
     r->paper_tol = 0.01;
     snprintf(r->paper_tol_source, sizeof r->paper_tol_source,
-             "PD08 sect. 2.4 \"not influenced at all\", and issue 3: < 1 %%");
+             "PD08 sect. 2.3 \"not influenced at all\", and issue 3: < 1 %%");
     val_check_paper(r, "reference change", r->reference);
     return 0;
 }

@@ -1,5 +1,5 @@
 /* cases_sim.c — many-grain cases of the simulator: the pulse along a
- * linear chain (PD08 sect. 4.2.2) for silica and ice. */
+ * linear chain (PD08 sect. 3.2.2) for silica and ice. */
 #include "config.h"
 #include <math.h>
 #include <stdio.h>
@@ -154,13 +154,13 @@ static int chain_case(val_ctx *c, val_row *r, const char *id, const char *mat,
 static int case_chain50(val_ctx *c, val_row *r)
 {
     return chain_case(c, r, "cs-chain50-sim", "silica", 0.6e-4, 50, 512,
-                      "PD08 sect. 4.2.2 simulated 512 m/s; +-3 % (its own spread of launch amplitudes)", "chain_pulse.csv");
+                      "PD08 sect. 3.2.2 simulated 512 m/s; +-3 % (its own spread of launch amplitudes)", "chain_pulse.csv");
 }
 
 static int case_ice100(val_ctx *c, val_row *r)
 {
     return chain_case(c, r, "cs-ice100-sim", "ice", 0.1e-4, 100, 885,
-                      "PD08 sect. 4.2.3 quotes 885 m/s (from eq. 28); +-3 % as for silica", NULL);
+                      "PD08 sect. 3.2.3 quotes 885 m/s (from eq. 28); +-3 % as for silica", NULL);
 }
 
 const val_case val_cases_sim[] = {
