@@ -46,3 +46,7 @@ src_sand_LDADD = src/libsand.a $(LIBCONFIG_LIBS) $(GSL_LIBS) -lm
 # The reference of scene fields: `sand fields` writes it (test-cli.sh
 # checks it is current).
 EXTRA_DIST += doc/scene-fields.md
+
+# The contact law alone, for other engines (issue 16: lammps/): the
+# engine's contact life on one pair at a time.
+src_libsand_a_SOURCES += src/contact_api.c

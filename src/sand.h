@@ -573,6 +573,92 @@ void sand_sim_counts(const sand_sim *sim, sand_counts *c);
 /* == end simulation == */
 
 /* ================================================================== */
+/* The contact law alone (contact_api.c): one pair at a time, for an    */
+/* engine that keeps its own grains, neighbours and contact history    */
+/* (the LAMMPS pair style, lammps/). The calls run the engine's own    */
+/* channel functions on a scratch copy of the pair: the physics is     */
+/* the engine's, written once. One step of a pair, as the engine's     */
+/* velocity Verlet does it: half kick (the caller), drift (the caller  */
+/* moves the grains; sand_law_drift turns the contact's pointers and   */
+/* twist), sand_law_pair (forces, forming, breaking, slips), half kick */
+/* (the caller), then sand_law_kick_apply for each kick it returned.   */
+
+typedef struct sand_law sand_law;
+struct sand_scene;   /* (below: scenes) */
+
+/* One contact's state between steps (the engine's, as plain doubles, so
+ * a caller can store and move it as SAND_LAW_STATE_DOUBLES doubles). */
+typedef struct sand_law_state {
+    double n[3], n1[3], n2[3], xi[3], zeta[3], sw[3];
+    double delta, delta_prev, a, F_n, y, phi, phi_prev, t_made;
+    double fn[SAND_NCHANNELS];
+} sand_law_state;
+#define SAND_LAW_STATE_DOUBLES (sizeof(sand_law_state) / sizeof(double))
+
+/* A body of a pair: a grain, or a kinematic wall sphere (j only). type:
+ * the law's type index (the order of the radii given to sand_law_new). */
+typedef struct sand_law_body {
+    double x[3], v[3], w[3];
+    int type;
+} sand_law_body;
+
+/* A velocity correction of a pair after the step (the engine's event
+ * energy corrections: exact forming, breaking and near-touch steps, the
+ * asperity loss), applied by sand_law_kick_apply. */
+typedef struct sand_law_kick {
+    double n[3], mu, dE, sign;
+    double loss[SAND_NCHANNELS];
+    unsigned lossy;
+    int j_is_wall;
+} sand_law_kick;
+
+/* What the calls dissipated and the walls did, added up by the caller
+ * (each pair counted once). */
+typedef struct sand_law_tally {
+    double diss[SAND_NCHANNELS], diss_break, work_walls;
+    double made, broken, events[SAND_NCHANNELS];
+} sand_law_tally;
+
+/* The law of scene s (material, channels and their parameters,
+ * integrator) for the body types radius[k] (is_wall[k]: a wall sphere of
+ * that radius), at the time step dt (> 0; 0: the step sand would take
+ * for these types). NULL + sand_errmsg on failure (a dt coarser than the
+ * integrator's floor is refused as by sand run). */
+sand_law *sand_law_new(const struct sand_scene *s, int ntypes, const double *radius, const int *is_wall,
+                       double dt);
+void sand_law_free(sand_law *law);
+double sand_law_dt(const sand_law *law);
+/* Mass [g] and moment of inertia [g cm^2] of a grain of type k. */
+double sand_law_mass(const sand_law *law, int k);
+double sand_law_inertia(const sand_law *law, int k);
+/* The distance of centres beyond which a pair of types a, b holds no
+ * contact: r_a + r_b + delta_c [cm]. */
+double sand_law_reach(const sand_law *law, int a, int b);
+/* The drift of a live contact: its pointers turn with the spins wi, wj
+ * (wj NULL: a wall) over dt, its twist angle integrates their difference
+ * about n (as the engine's drift, sim_integrate.c). */
+void sand_law_drift(const sand_law *law, sand_law_state *c, const double wi[3], const double wj[3]);
+/* Evaluate pair (i, j) (i the grain of lower index; j a wall when its
+ * type is one): *live says whether c holds a contact, on entry and on
+ * return. The forces and torques on i and j are returned (not added),
+ * the kick (at most one) in *kick with *nkick; the energies go to acc
+ * (NULL: not counted). initial: the contacts present at t = 0, formed
+ * silently (no losses, no kick). Returns SAND_OK or a code (an impact
+ * too fast for dt: SAND_EUNSTABLE, the message says what to change). */
+int sand_law_pair(sand_law *law, const sand_law_body *i, const sand_law_body *j, int initial,
+                  sand_law_state *c, int *live, double fi[3], double ti[3], double fj[3],
+                  double tj[3], sand_law_kick *kick, int *nkick, sand_law_tally *acc);
+/* Apply a kick to the velocities of i and j (j a wall: only i moves, and
+ * the wall's work goes to acc). */
+void sand_law_kick_apply(sand_law *law, const sand_law_kick *k, sand_law_body *i,
+                         sand_law_body *j, sand_law_tally *acc);
+/* The potential energy a live contact of types a, b holds, per channel
+ * (pot, SAND_NCHANNELS) and in total (returned) [erg]. */
+double sand_law_pot(const sand_law *law, int a, int b, const sand_law_state *c,
+                    double pot[SAND_NCHANNELS]);
+/* == end contact law == */
+
+/* ================================================================== */
 /* Observers (obs_*.c): measurements attached to a simulation, the same */
 /* for `sand run`, the validation and the tests.                       */
 
@@ -919,6 +1005,9 @@ int sand_scene_fields_print(FILE *fp);
  * Pair: grain 1 at the origin, grain 2 along +x, velocities along x in
  * the centre-of-mass frame (grain 1 alone moves when grain 2 is a wall). */
 int sand_scene_build(const sand_scene *s, sand_sim **sim);
+/* The scene's channels, their parameters and its time settings
+ * (integrator, steps per period, dt) on sim, as sand_scene_build sets them. */
+int sand_scene_apply_settings(const sand_scene *s, sand_sim *sim);
 /* Build and run a scene, writing into dir (created if missing):
  * scene.cfg (the resolved scene), series.csv, events.csv (output.events),
  * frames.xyz (output.xyz_interval > 0), response.csv and soundspeed.csv

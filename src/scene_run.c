@@ -115,6 +115,19 @@ static void scene_wall_place(const sand_scene_wall *W, const sand_grains *g, dou
     x[a] = best;
 }
 
+int sand_scene_apply_settings(const sand_scene *s, sand_sim *sim)
+{
+    int rc;
+    if ((rc = sand_sim_set_channels(sim, sand_scene_channels(s))) || (rc = sand_scene_channel_params(s, sim)))
+        return rc;
+    if ((rc = sand_sim_set_integrator(sim, s->time.integrator)) ||
+        (rc = sand_sim_set_steps_per_period(sim, s->time.steps_per_period)) ||
+        (rc = sand_sim_set_allow_coarse(sim, s->time.allow_coarse)) ||
+        (s->time.dt > 0 && (rc = sand_sim_set_dt(sim, s->time.dt))))
+        return rc;
+    return SAND_OK;
+}
+
 int sand_scene_build(const sand_scene *s, sand_sim **out)
 {
     *out = NULL;
@@ -176,13 +189,7 @@ int sand_scene_build(const sand_scene *s, sand_sim **out)
             if (q < 0) { rc = (int)-q; goto out; }
         }
     }
-    if ((rc = sand_sim_set_channels(sim, sand_scene_channels(s))) || (rc = sand_scene_channel_params(s, sim)))
-        goto out;
-    if ((rc = sand_sim_set_integrator(sim, s->time.integrator)) ||
-        (rc = sand_sim_set_steps_per_period(sim, s->time.steps_per_period)) ||
-        (rc = sand_sim_set_allow_coarse(sim, s->time.allow_coarse)) ||
-        (s->time.dt > 0 && (rc = sand_sim_set_dt(sim, s->time.dt))))
-        goto out;
+    rc = sand_scene_apply_settings(s, sim);
 out:
     free(vel);
     free(omega);

@@ -92,3 +92,8 @@ TESTS += tests/test-steady-slip
 check_PROGRAMS += tests/test-dt-mode
 tests_test_dt_mode_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
 TESTS += tests/test-dt-mode
+
+# The contact law alone against the engine (issue 16).
+check_PROGRAMS += tests/test-contact-api
+tests_test_contact_api_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
+TESTS += tests/test-contact-api
