@@ -32,3 +32,4 @@ include validation/local.mk
 include tests/local.mk
 include reports/local.mk
 include bench/local.mk
+include lammps/local.mk

@@ -74,6 +74,36 @@ AC_CHECK_TOOL([READELF], [readelf], [readelf])
 # LAMMPS, for the benchmark comparison only.
 AC_PATH_PROGS([LMP], [lmp lmp_serial], [no])
 
+# ---- issue 16: sand-lammps (lammps/), sand's contact law in LAMMPS ----
+# Built when Debian's liblammps-dev (LAMMPS 2022), libfmt-dev and an MPI
+# C++ compiler are found; otherwise skipped, with a line in the summary.
+AC_PROG_CXX([mpicxx mpic++ g++ c++])
+sand_lammps=no
+sand_lammps_why="no MPI C++ compiler (openmpi-bin, libopenmpi-dev)"
+AS_CASE([$CXX], [mpicxx*|mpic++*|*/mpicxx*|*/mpic++*], [
+  AC_LANG_PUSH([C++])
+  sand_save_CPPFLAGS=$CPPFLAGS
+  sand_save_LIBS=$LIBS
+  CPPFLAGS="$CPPFLAGS -I$srcdir/lammps/shim -I/usr/include/lammps -DOMPI_SKIP_MPICXX=1"
+  sand_lammps_why="no liblammps-dev and libfmt-dev (the LAMMPS 2022 headers and fmt)"
+  AC_CHECK_HEADER([fmt/format.h], [
+    AC_CHECK_HEADER([pair.h], [
+      LIBS="-llammps $LIBS"
+      AC_MSG_CHECKING([for liblammps])
+      AC_LINK_IFELSE([AC_LANG_PROGRAM([[#include "lammps.h"]],
+          [[LAMMPS_NS::LAMMPS *l = nullptr; delete l;]])],
+        [AC_MSG_RESULT([yes]); sand_lammps=yes],
+        [AC_MSG_RESULT([no]); sand_lammps_why="liblammps does not link"])])])
+  CPPFLAGS=$sand_save_CPPFLAGS
+  LIBS=$sand_save_LIBS
+  AC_LANG_POP([C++])])
+LAMMPS_CPPFLAGS="-I\$(top_srcdir)/lammps/shim -I/usr/include/lammps -DOMPI_SKIP_MPICXX=1"
+LAMMPS_LIBS="-llammps"
+AC_SUBST([LAMMPS_CPPFLAGS])
+AC_SUBST([LAMMPS_LIBS])
+AM_CONDITIONAL([HAVE_SAND_LAMMPS], [test "x$sand_lammps" = xyes])
+# ---- end issue 16 ----
+
 # Sanitizers; float-cast-overflow is not part of GCC's "undefined" (an
 # out-of-range double -> integer conversion is undefined behaviour in C).
 AC_ARG_ENABLE([sanitize],
@@ -88,3 +118,7 @@ AC_SUBST([WARN_CFLAGS])
 
 AC_CONFIG_FILES([Makefile])
 AC_OUTPUT
+# issue 16: the one summary line
+AS_IF([test "x$sand_lammps" = xyes],
+  [AC_MSG_NOTICE([sand-lammps: built (pair_style sand for LAMMPS, MPI: $CXX)])],
+  [AC_MSG_NOTICE([sand-lammps: skipped ($sand_lammps_why)])])

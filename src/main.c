@@ -16,6 +16,7 @@ static void usage(FILE *fp)
             "       sand show SCENE|FILE [--set KEY=VALUE ...]\n"
             "       sand run SCENE|FILE [--set KEY=VALUE ...] [--out DIR] [--quiet]\n"
             "       sand run --resume DIR [--quiet]\n"
+            "       sand export-lammps SCENE|FILE DIR [--set KEY=VALUE ...]\n"
             "       sand --help | --version\n"
             "\n"
             "Simulates micron-sized dust grains held by JKR adhesion, with rolling,\n"
@@ -29,6 +30,9 @@ static void usage(FILE *fp)
             "                    scene-file syntax: save it, edit it, run it\n"
             "  run SCENE         run a built-in scene or a scene file (a built-in name\n"
             "                    wins; write ./NAME for a file of the same name)\n"
+            "  export-lammps SCENE DIR  the scene as a LAMMPS run of sand's contact law:\n"
+            "                    DIR/in.sand, data.sand, scene.cfg, for\n"
+            "                    [mpirun -np N] sand-lammps -in DIR/in.sand\n"
             "\n"
             "Options:\n"
             "  --set KEY=VALUE   override a field, KEY dotted as in the file\n"
@@ -95,6 +99,42 @@ static int cmd_fields(void)
     return 0;
 }
 
+/* sand export-lammps SCENE DIR [--set KEY=VALUE ...] */
+static int cmd_export(int argc, char **argv)
+{
+    const char *pos[2] = {NULL, NULL};
+    const char **sets = calloc((size_t)argc, sizeof *sets);
+    int n_sets = 0, npos = 0;
+    if (!sets) return 1;
+    for (int k = 2; k < argc; k++) {
+        if (strcmp(argv[k], "--set") == 0 && k + 1 < argc) sets[n_sets++] = argv[++k];
+        else if (strncmp(argv[k], "--set=", 6) == 0) sets[n_sets++] = argv[k] + 6;
+        else if (argv[k][0] != '-' && npos < 2) pos[npos++] = argv[k];
+        else {
+            fprintf(stderr, "sand export-lammps: unexpected argument '%s' (SCENE DIR [--set KEY=VALUE ...])\n", argv[k]);
+            free(sets);
+            return 2;
+        }
+    }
+    if (npos != 2) {
+        fprintf(stderr, "sand export-lammps: a scene and a directory are needed (SCENE DIR)\n");
+        free(sets);
+        return 2;
+    }
+    sand_scene s;
+    int rc = sand_scene_open(&s, pos[0], sets, n_sets);
+    free(sets);
+    if (rc) {
+        fprintf(stderr, "%s\n", sand_errmsg());
+        return 2;
+    }
+    if ((rc = sand_scene_export_lammps(&s, pos[1]))) {
+        fprintf(stderr, "sand export-lammps %s: %s\n", s.name, sand_errmsg());
+        return rc == SAND_EIO || rc == SAND_ENOMEM ? 1 : 2;
+    }
+    return 0;
+}
+
 static int sand_main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -117,9 +157,10 @@ static int sand_main(int argc, char **argv)
         }
         return cmd[0] == 'l' ? cmd_list() : cmd_fields();
     }
+    if (strcmp(cmd, "export-lammps") == 0) return cmd_export(argc, argv);
     int run = strcmp(cmd, "run") == 0;
     if (!run && strcmp(cmd, "show") != 0) {
-        fprintf(stderr, "sand: unknown command '%s' (list, fields, show, run; see sand --help)\n", cmd);
+        fprintf(stderr, "sand: unknown command '%s' (list, fields, show, run, export-lammps; see sand --help)\n", cmd);
         return 2;
     }
     const char *scene = NULL, *out = NULL, *resume = NULL;

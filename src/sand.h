@@ -1008,6 +1008,13 @@ int sand_scene_build(const sand_scene *s, sand_sim **sim);
 /* The scene's channels, their parameters and its time settings
  * (integrator, steps per period, dt) on sim, as sand_scene_build sets them. */
 int sand_scene_apply_settings(const sand_scene *s, sand_sim *sim);
+/* The scene as a LAMMPS run of sand's contact law (export_lammps.c,
+ * `sand export-lammps`; lammps/): dir/scene.cfg, dir/data.sand (grains
+ * and wall spheres as atoms, in sand's order) and dir/in.sand (the deck
+ * for sand-lammps: sand's masses, dt and skin, walls moving as in the
+ * scene, thermo of sand's energy terms and the walls' forces). Planes
+ * are refused (no atom stands for them). All three files or none. */
+int sand_scene_export_lammps(const sand_scene *s, const char *dir);
 /* Build and run a scene, writing into dir (created if missing):
  * scene.cfg (the resolved scene), series.csv, events.csv (output.events),
  * frames.xyz (output.xyz_interval > 0), response.csv and soundspeed.csv
