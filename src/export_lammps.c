@@ -116,6 +116,9 @@ static int write_deck(FILE *fp, const sand_scene *s, const sand_sim *sim, const 
     for (int k = 0; k < ty->n; k++) if (!ty->wall[k]) fprintf(fp, " %d", k + 1);
     fprintf(fp, "\n");
     for (size_t k = 0; k < nw; k++) fprintf(fp, "group           wall%zu id %zu\n", k, n + k + 1);
+    /* a wall sphere's centre lies far from the grains: cut the box where
+     * the atoms are, so that each rank owns its share of the grains */
+    fprintf(fp, "balance         1.05 shift xyz 20 1.02\n");
     fprintf(fp, "pair_style      sand ${dir}/scene.cfg\n");
     for (int k = 0; k < ty->n; k++)
         fprintf(fp, "pair_coeff      %d %d %s %.17g\n", k + 1, k + 1, ty->wall[k] ? "wall" : "grain", ty->r[k]);
@@ -150,7 +153,7 @@ static int write_deck(FILE *fp, const sand_scene *s, const sand_sim *sim, const 
     fprintf(fp, "thermo_style    custom step time");
     for (int k = 0; k < nt + 3; k++) fprintf(fp, " f_sandc[%d]", k + 1);
     for (size_t k = 0; k < nw; k++) fprintf(fp, " v_w%zux v_w%zuf", k, k);
-    fprintf(fp, "\nthermo_modify   format float %%.10g\n");
+    fprintf(fp, "\nthermo_modify   format float %%.17g\n");
     fprintf(fp, "thermo          %ld\n", every);
     if ((s->observers & SAND_OBS_COMPRESSION) && s->output.compression_stop > 0 && nw == 2) {
         sand_compress_opts o;

@@ -18,7 +18,7 @@ bin_PROGRAMS += validation/sand-validate validation/sand-calibrate
 validation_sand_validate_SOURCES = validation/sand-validate.c \
 	validation/val_models.h validation/val_scene.h validation/val_scene.c \
 	validation/val_tangent.h validation/val_tangent.c validation/cases_tangential.c \
-	validation/cases_lammps.c \
+	validation/cases_lammps.c validation/cases_lammps_sand.c \
 	validation/cases_analytic.c validation/cases_calib.c \
 	validation/cases_ref.c validation/cases_pair.c validation/cases_sim.c \
 	validation/cases_wp.c validation/cases_compress.c \

@@ -105,6 +105,7 @@ extern const val_case val_cases_pair[];
 extern const val_case val_cases_wp[];
 extern const val_case val_cases_tangential[];
 extern const val_case val_cases_lammps[];
+extern const val_case val_cases_lammps_sand[];   /* issue 16: sand-lammps */
 extern const val_case val_cases_calib[];
 extern const val_case val_cases_compress[];
 extern const val_case val_studies_compress[];
