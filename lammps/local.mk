@@ -13,3 +13,8 @@ lammps_sand_lammps_LDADD = src/libsand.a $(LAMMPS_LIBS) $(LIBCONFIG_LIBS) $(GSL_
 # make validate runs the lammps-sand-* cases with it (validation/cases_lammps_sand.c)
 VAL_RUN_ENV += SAND_LAMMPS_BIN='$(abs_top_builddir)/lammps/sand-lammps$(EXEEXT)'
 endif
+# make bench: the adapter's overhead beside sand and pair_style granular
+EXTRA_DIST += bench/aggregate-lammps-sand.sh bench/aggregate-sand.lmp bench/aggregate-sand.cfg
+if HAVE_SAND_LAMMPS
+BENCH_SH += bench/aggregate-lammps-sand.sh
+endif
