@@ -18,3 +18,6 @@ EXTRA_DIST += bench/aggregate-lammps-sand.sh bench/aggregate-sand.lmp bench/aggr
 if HAVE_SAND_LAMMPS
 BENCH_SH += bench/aggregate-lammps-sand.sh
 endif
+# make check: a pair on 1 and 2 ranks (skipped when sand-lammps is not built)
+TESTS += tests/test-sand-lammps.sh
+EXTRA_DIST += tests/test-sand-lammps.sh

@@ -189,7 +189,7 @@ int sand_scene_export_lammps(const sand_scene *s, const char *dir)
     for (size_t k = 0; !rc && k < nw; k++) {
         const sand_wall *w = sand_sim_wall(sim, k);
         if (w->is_plane)
-            rc = sand_error(SAND_EINVAL, "export-lammps: walls[%zu] is a plane, which has no LAMMPS atom: give it a "
+            rc = sand_error(SAND_EINVAL, "export-lammps: wall %zu is a plane (radius \"flat\"), which has no LAMMPS atom: give it a "
                             "radius (a wall sphere, PD08's 100 um)", k);
         else if ((wtype[k] = type_of(&ty, w->r, 1)) < 0)
             rc = sand_error(SAND_EINVAL, "export-lammps: more than %d radii", EXPORT_MAX_TYPES);
