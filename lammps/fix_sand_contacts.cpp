@@ -31,7 +31,7 @@ FixSandContacts::FixSandContacts(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
     if (igroup != 0) error->all(FLERR, sand_msg("fix sand/contacts must be for group all"));
     restart_peratom = 1;
     restart_global = 1;
-    maxexchange = 1 + maxc * REC;
+    maxexchange = 7 + maxc * REC;
     comm_forward = 3;
     vector_flag = 1;
     sand_energy e;
@@ -71,6 +71,15 @@ double FixSandContacts::wall_power()
 void FixSandContacts::setup(int)
 {
     kicks.clear();   // the set-up's evaluation corrects nothing
+    if (ft_valid) {
+        // a later run or a restart: the forces the last step left
+        double **f = atom->f, **t = atom->torque;
+        for (int i = 0; i < atom->nlocal; i++)
+            for (int d = 0; d < 3; d++) {
+                f[i][d] = ft[i][d];
+                t[i][d] = ft[i][3 + d];
+            }
+    }
     power_prev = wall_power();
 }
 
@@ -78,6 +87,13 @@ void FixSandContacts::setup(int)
 // as the engine's): -(f_old + f_new)/2 . v_w dt.
 void FixSandContacts::post_force(int)
 {
+    double **f = atom->f, **t = atom->torque;
+    for (int i = 0; i < atom->nlocal; i++)
+        for (int d = 0; d < 3; d++) {
+            ft[i][d] = f[i][d];
+            ft[i][3 + d] = t[i][d];
+        }
+    ft_valid = true;
     double p = wall_power();
     tally.work_walls -= 0.5 * update->dt * (power_prev + p);
     power_prev = p;
@@ -238,34 +254,49 @@ void FixSandContacts::remove(int i, tagint partner)
         }
 }
 
-void FixSandContacts::grow_arrays(int nmax) { hist.resize(nmax); }
+void FixSandContacts::grow_arrays(int nmax)
+{
+    hist.resize(nmax);
+    ft.resize(nmax);
+}
 
-void FixSandContacts::copy_arrays(int i, int j, int) { hist[j] = hist[i]; }
+void FixSandContacts::copy_arrays(int i, int j, int)
+{
+    hist[j] = hist[i];
+    ft[j] = ft[i];
+}
 
-void FixSandContacts::set_arrays(int i) { hist[i].clear(); }
+void FixSandContacts::set_arrays(int i)
+{
+    hist[i].clear();
+    ft[i].fill(0.0);
+}
 
 int FixSandContacts::pack_exchange(int i, double *buf)
 {
     const std::vector<double> &h = hist[i];
-    buf[0] = (double)(h.size() / REC);
-    std::copy(h.begin(), h.end(), buf + 1);
-    return 1 + (int)h.size();
+    std::copy(ft[i].begin(), ft[i].end(), buf);
+    buf[6] = (double)(h.size() / REC);
+    std::copy(h.begin(), h.end(), buf + 7);
+    return 7 + (int)h.size();
 }
 
 int FixSandContacts::unpack_exchange(int nlocal, double *buf)
 {
-    int n = (int)buf[0];
-    hist[nlocal].assign(buf + 1, buf + 1 + (size_t)n * REC);
-    return 1 + n * REC;
+    std::copy(buf, buf + 6, ft[nlocal].begin());
+    int n = (int)buf[6];
+    hist[nlocal].assign(buf + 7, buf + 7 + (size_t)n * REC);
+    return 7 + n * REC;
 }
 
 int FixSandContacts::pack_restart(int i, double *buf)
 {
     const std::vector<double> &h = hist[i];
-    int m = 1 + (int)h.size() + 1;   // its own length first, as LAMMPS reads it
+    int m = 8 + (int)h.size();   // its own length first, as LAMMPS reads it
     buf[0] = m;
-    buf[1] = (double)(h.size() / REC);
-    std::copy(h.begin(), h.end(), buf + 2);
+    std::copy(ft[i].begin(), ft[i].end(), buf + 1);
+    buf[7] = (double)(h.size() / REC);
+    std::copy(h.begin(), h.end(), buf + 8);
     return m;
 }
 
@@ -274,22 +305,25 @@ void FixSandContacts::unpack_restart(int nlocal, int nth)
     double **extra = atom->extra;
     int m = 0;
     for (int k = 0; k < nth; k++) m += (int)extra[nlocal][m];
-    int n = (int)extra[nlocal][m + 1];
-    hist[nlocal].assign(&extra[nlocal][m + 2], &extra[nlocal][m + 2] + (size_t)n * REC);
+    const double *b = &extra[nlocal][m];
+    std::copy(b + 1, b + 7, ft[nlocal].begin());
+    int n = (int)b[7];
+    hist[nlocal].assign(b + 8, b + 8 + (size_t)n * REC);
 }
 
-int FixSandContacts::size_restart(int i) { return 2 + (int)hist[i].size(); }
+int FixSandContacts::size_restart(int i) { return 8 + (int)hist[i].size(); }
 
-int FixSandContacts::maxsize_restart() { return 2 + maxc * REC; }
+int FixSandContacts::maxsize_restart() { return 8 + maxc * REC; }
 
 // The global state: the books, and whether the contacts at t = 0 formed.
 void FixSandContacts::write_restart(FILE *fp)
 {
     // every processor calls this (Modify::write_restart): the books summed
-    const int n = (int)(sizeof tally / sizeof(double)) + 1;
+    const int n = (int)(sizeof tally / sizeof(double)) + 2;
     double buf[n];
-    MPI_Allreduce(&tally, buf, n - 1, MPI_DOUBLE, MPI_SUM, world);
-    buf[n - 1] = initialized ? 1.0 : 0.0;
+    MPI_Allreduce(&tally, buf, n - 2, MPI_DOUBLE, MPI_SUM, world);
+    buf[n - 2] = initialized ? 1.0 : 0.0;
+    buf[n - 1] = ft_valid ? 1.0 : 0.0;
     if (comm->me != 0) return;
     int size = n * (int)sizeof(double);
     fwrite(&size, sizeof(int), 1, fp);
@@ -298,12 +332,13 @@ void FixSandContacts::write_restart(FILE *fp)
 
 void FixSandContacts::restart(char *buf)
 {
-    const int n = (int)(sizeof tally / sizeof(double)) + 1;
+    const int n = (int)(sizeof tally / sizeof(double)) + 2;
     double *b = (double *)buf;
     // the books, summed over the processors that wrote them: rank 0 keeps them
     if (comm->me == 0) memcpy(&tally, b, sizeof tally);
     else memset(&tally, 0, sizeof tally);
-    initialized = b[n - 1] != 0.0;
+    initialized = b[n - 2] != 0.0;
+    ft_valid = b[n - 1] != 0.0;
 }
 
 double FixSandContacts::memory_usage()

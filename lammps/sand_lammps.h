@@ -21,6 +21,7 @@
 #include "fix.h"
 #include "pair.h"
 
+#include <array>
 #include <cstdarg>
 #include <cstdio>
 #include <string>
@@ -111,6 +112,12 @@ class FixSandContacts : public Fix {
         sand_law_kick k;
     };
     std::vector<Kick> kicks;
+    // Each atom's force and torque of the step (post_force), so that a
+    // later run or a restart starts from them, as an uninterrupted run
+    // would: LAMMPS's set-up recomputes them after the step's kicks, and
+    // the damping force depends on the velocities the kicks changed.
+    std::vector<std::array<double, 6>> ft;
+    bool ft_valid = false;
     sand_law_tally tally;          // this processor's share (pairs whose grain a it owns)
     bool initialized = false;      // the contacts at t = 0 have formed
     PairSand *pair = nullptr;

@@ -11,7 +11,7 @@ SL="$top_builddir/lammps/sand-lammps"
 [ -x "$SL" ] || { echo "1..0 # SKIP sand-lammps not built (configure's summary says why)"; exit 0; }
 MPIRUN=${MPIRUN:-mpirun}
 command -v "$MPIRUN" >/dev/null 2>&1 || { echo "1..0 # SKIP no $MPIRUN"; exit 0; }
-echo "1..7"
+echo "1..9"
 set -- --set geometry.speed=40 --set geometry.impact=0.3e-4 --set channels.asperity.on=true \
     --set channels.asperity.h=3.3e-7 --set output.csv_interval=2.5e-7
 check "sand export-lammps writes the deck, data file and scene" \
@@ -38,6 +38,28 @@ for np in 1 2; do
         ok "$np rank(s): every energy term is sand run's to 1e-12 of the energy scale"
     else
         not_ok "$np rank(s): the energy terms differ from sand run's"
+    fi
+done
+# A restart halfway (write_restart, then read_restart in a new process)
+# ends where the uninterrupted run does: the contacts' state, the books
+# and the step's forces travel in the restart file (fix sand/contacts).
+N=$(sed -n 's/^run *//p' "$TMP/l/in.sand")
+H=$((N / 2))
+sed "s/^run .*/run $H\nwrite_restart half.restart/" "$TMP/l/in.sand" > "$TMP/l/in.first"
+{ sed -n '1,/^read_data/p' "$TMP/l/in.sand" | sed 's/^read_data.*/read_restart half.restart/'
+  sed -n '/^read_data/,$p' "$TMP/l/in.sand" | sed '1d' | grep -v '^set \|^balance' | sed "s/^run .*/run $((N - H))/"
+} > "$TMP/l/in.second"
+for np in 1 2; do
+    (cd "$TMP/l" && for d in first second; do
+        "$MPIRUN" --allow-run-as-root --oversubscribe -np $np "$OLDPWD/$SL" -in in.$d -var dir . -log log.$d.$np \
+            -screen none -nocite > out.$d.$np 2>&1 || exit 1; done)
+    # every column but LAMMPS's time (read_restart starts it afresh)
+    a=$(awk '/^ *Step /{on=1; next} /^Loop time/{on=0} on && NF > 2 {$2 = ""; row=$0} END {print row}' "$TMP/l/log.$np")
+    b=$(awk '/^ *Step /{on=1; next} /^Loop time/{on=0} on && NF > 2 {$2 = ""; row=$0} END {print row}' "$TMP/l/log.second.$np")
+    if [ -n "$a" ] && [ "$a" = "$b" ]; then
+        ok "$np rank(s): a restart at step $H ends at the uninterrupted run's energies, digit for digit"
+    else
+        not_ok "$np rank(s): restart at step $H: '$b' against '$a'"
     fi
 done
 "$SAND" export-lammps pair-flat "$TMP/p" 2> "$TMP/p.err"; rc=$?
