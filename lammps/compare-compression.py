@@ -1,19 +1,23 @@
 #!/usr/bin/env python3
-"""compare-compression.py SAND_RUN_DIR LAMMPS_DIR LOG PHI_CSV — a compression
+"""compare-compression.py SAND_RUN_DIR LAMMPS_DIR PHI_CSV — a compression
 scene under `sand run` beside the same scene under sand-lammps: the
-pressure on the moving wall against its travel, and the filling factor at
-1 and 3 kPa, both codes processed alike.
+filling factor at 300 Pa, 1, 3 and 10 kPa as the validation measures it
+(validation/val_compress.c: the on-curve windows in blocks of 100, the
+median pressure and filling factor of each block, the median over the
+blocks in 0.1 dex of pressure), and the pressure against the travel.
 
-Both pressures are the moving wall's force over S sampled every ~1e-7 s
-(sand: series.csv F_wall<k>_dyn; sand-lammps: the thermo's v_w<k>f), as a
-running mean over 0.1 um of travel; the filling factor is sand's
-observer's (compression.csv) for sand, and sand-lammps-phi's on the
-frames for sand-lammps (PHI_CSV: sand-lammps-phi LAMMPS_DIR/scene.cfg
-LAMMPS_DIR/frames.lammpstrj), linear in travel between frames; LOG is
-sand-lammps's log. Prints one line per quantity."""
+sand: SAND_RUN_DIR/compression.csv (its observer). sand-lammps: the
+windows of LAMMPS_DIR/compression-lammps.csv (fix sand/contacts
+compress: the largest push of the moving wall in each window, its
+contacts) and the filling factor of its frames (PHI_CSV, from
+sand-lammps-phi LAMMPS_DIR/scene.cfg LAMMPS_DIR/frames.lammpstrj), linear
+in travel between frames. The same interpolation applied to sand's own
+filling factor at the frames' travels gives the interpolation's error."""
 import math
-import re
 import sys
+
+BLOCK, DEX, BIN_MIN, START = 100, 0.1, 3, 5
+PRESSURES = (300, 1e3, 3e3, 1e4)
 
 
 def rows(path):
@@ -35,18 +39,9 @@ def col(names, data, name):
     return [r[k] for r in data]
 
 
-def first_crossing(travel, p, target, window):
-    """The travel at which the running mean of p over `window` first reaches target."""
-    j = 0
-    s = 0.0
-    for i in range(len(travel)):
-        s += p[i]
-        while travel[i] - travel[j] > window:
-            s -= p[j]
-            j += 1
-        if s / (i - j + 1) >= target:
-            return travel[i]
-    return math.nan
+def median(a):
+    a = sorted(a)
+    return a[len(a) // 2] if a else math.nan
 
 
 def interp(x, xs, ys):
@@ -57,66 +52,59 @@ def interp(x, xs, ys):
     return math.nan
 
 
-def main():
-    sdir, ldir, logpath, phi_csv = sys.argv[1:5]
-    deck = open(ldir + '/in.sand').read()
-    m = re.search(r'variable +P equal ([-0-9.e+]+)\*v_w(\d)f/([0-9.e+-]+)\*0\.1', deck)
-    sign, k, area = float(m.group(1)), int(m.group(2)), float(m.group(3))
-    # sand: the series' wall force, the observer's travel and filling factor
-    sn, sd = rows(sdir + '/series.csv')
-    cn, cd = rows(sdir + '/compression.csv')
-    t_s = col(sn, sd, 'time_s')
-    f_s = col(sn, sd, 'F_wall%d_dyn' % k)
-    tc, travel_c, phi_c = col(cn, cd, 'time_s'), col(cn, cd, 'travel_cm'), col(cn, cd, 'filling_factor')
-    v = travel_c[-1] / tc[-1]   # the wall's speed
-    trav_s = [t * v for t in t_s]
-    p_s = [sign * f / area * 0.1 for f in f_s]
-    # sand-lammps: the thermo rows (step time ... v_w0x v_w0f v_w1x v_w1f)
-    log = open(logpath).read().splitlines()
-    trav_l, p_l, on = [], [], False
-    x0 = None
-    for line in log:
-        w = line.split()
-        if w[:2] == ['Step', 'Time']:
-            on, ncol = True, len(w)
+def phi_at(p, phi, contacts):
+    """val_compress.c's measure: blocks of on-curve windows, bins of 0.1 dex."""
+    bp, bf, wp, wf, on = [], [], [], [], False
+    for pi, fi, ci in zip(p, phi, contacts):
+        on = on or ci >= START
+        if not on:
             continue
-        if line.startswith('Loop time'):
-            on = False
-        if on and len(w) == ncol:
-            try:
-                vals = [float(x) for x in w]
-            except ValueError:
-                continue
-            xw, fw = vals[-4 + 2 * k], vals[-3 + 2 * k]
-            if x0 is None:
-                x0 = xw
-            trav_l.append(abs(xw - x0))
-            p_l.append(sign * fw / area * 0.1)
-    pn, pd = rows(phi_csv)
-    trav_f, phi_f = col(pn, pd, 'travel_cm'), col(pn, pd, 'filling_factor')
-    window = 1e-5   # 0.1 um of travel
-    print('# pressure: running mean over 0.1 um of travel; filling factor: sand observer / frames of sand-lammps')
-    n = min(len(trav_s), len(trav_l))
-    print('sand samples %d, sand-lammps samples %d, travel reached %.3g / %.3g um' % (
-        len(trav_s), len(trav_l), trav_s[-1] * 1e4, trav_l[-1] * 1e4))
-    for target in (1e3, 3e3):
-        ts = first_crossing(trav_s, p_s, target, window)
-        tl = first_crossing(trav_l, p_l, target, window)
-        ps = interp(ts, travel_c, phi_c)
-        pl = interp(tl, trav_f, phi_f)
-        pls = interp(tl, travel_c, phi_c)
-        print('P = %g Pa: travel sand %.4f um, sand-lammps %.4f um; phi sand %.4f, sand-lammps %.4f '
-              '(sand-lammps frames at sand\'s travel %.4f)' % (target, ts * 1e4, tl * 1e4, ps, pl,
-                                                               interp(ts, trav_f, phi_f)))
-    # the force/travel curves, binned by 0.5 um
-    print('travel_um, P_sand_Pa, P_sand_lammps_Pa (bin means over 0.5 um)')
-    b = 5e-5
-    nb = int(min(trav_s[-1], trav_l[-1]) / b)
-    for i in range(nb):
-        a = [p for t, p in zip(trav_s, p_s) if i * b <= t < (i + 1) * b]
-        c = [p for t, p in zip(trav_l, p_l) if i * b <= t < (i + 1) * b]
-        if a and c:
-            print('%.2f, %.1f, %.1f' % ((i + 0.5) * b * 1e4, sum(a) / len(a), sum(c) / len(c)))
+        wp.append(pi)
+        wf.append(fi)
+        if len(wp) == BLOCK:
+            bp.append(median(wp))
+            bf.append(median(wf))
+            wp, wf = [], []
+    out = []
+    for target in PRESSURES:
+        lp = math.log10(target)
+        sel = [f for q, f in zip(bp, bf) if q > 0 and lp - DEX / 2 <= math.log10(q) < lp + DEX / 2]
+        out.append((median(sel) if len(sel) >= BIN_MIN else math.nan, len(sel)))
+    return out
+
+
+def main():
+    sdir, ldir, phi_csv = sys.argv[1:4]
+    cn, cd = rows(sdir + '/compression.csv')
+    t_s, trav_s = col(cn, cd, 'time_s'), col(cn, cd, 'travel_cm')
+    p_s, phi_s, c_s = col(cn, cd, 'pressure_Pa'), col(cn, cd, 'filling_factor'), col(cn, cd, 'wall_contacts')
+    v = trav_s[-1] / t_s[-1]
+    ln, ld = rows(ldir + '/compression-lammps.csv')
+    t_l, p_l, c_l = col(ln, ld, 'time_s'), col(ln, ld, 'pressure_Pa'), col(ln, ld, 'wall_contacts')
+    trav_l = [t * v for t in t_l]
+    fn, fd = rows(phi_csv)
+    trav_f, phi_f = col(fn, fd, 'travel_cm'), col(fn, fd, 'filling_factor')
+    phi_l = [interp(x, trav_f, phi_f) for x in trav_l]
+    # sand's own filling factor, sampled at the frames' travels and interpolated alike
+    phi_s_frames = [interp(x, trav_s, phi_s) for x in trav_f]
+    phi_s_interp = [interp(x, trav_f, phi_s_frames) for x in trav_s]
+    print('windows: sand %d (to %.3f um), sand-lammps %d (to %.3f um); frames %d' % (
+        len(p_s), trav_s[-1] * 1e4, len(p_l), trav_l[-1] * 1e4, len(trav_f)))
+    same = sum(1 for a, b in zip(p_s, p_l) if a == b)
+    n = min(len(p_s), len(p_l))
+    dev = max((abs(a - b) for a, b in zip(p_s, p_l)), default=math.nan)
+    first = next((k for k in range(n) if p_s[k] != p_l[k]), n)
+    print('window pressures: %d of %d identical, the first difference in window %d (%.3f um), largest |dP| %.3g Pa' % (
+        same, n, first, trav_s[min(first, n - 1)] * 1e4, dev))
+    fd_max = max((abs(interp(x, trav_s, phi_s) - f) for x, f in zip(trav_f, phi_f) if x <= trav_s[-1]),
+                 default=math.nan)
+    print('filling factor of the frames against sand\'s observer at the same travel: largest difference %.2g' % fd_max)
+    a = phi_at(p_s, phi_s, c_s)
+    b = phi_at(p_l, phi_l, c_l)
+    c = phi_at(p_s, phi_s_interp, c_s)
+    for k, target in enumerate(PRESSURES):
+        print('phi(%g Pa): sand %.4f (%d blocks), sand-lammps %.4f (%d blocks), sand interpolated from frames %.4f' % (
+            target, a[k][0], a[k][1], b[k][0], b[k][1], c[k][0]))
 
 
 if __name__ == '__main__':

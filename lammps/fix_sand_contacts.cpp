@@ -25,8 +25,28 @@ using namespace FixConst;
 
 FixSandContacts::FixSandContacts(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
 {
-    if (narg > 4) error->all(FLERR, sand_msg("fix ID all sand/contacts [MAXC]"));
-    maxc = narg == 4 ? utils::inumeric(FLERR, arg[3], false, lmp) : 512;
+    int iarg = 3;
+    maxc = 512;
+    if (iarg < narg && strcmp(arg[iarg], "compress") != 0) maxc = utils::inumeric(FLERR, arg[iarg++], false, lmp);
+    if (iarg < narg) {
+        if (strcmp(arg[iarg], "compress") != 0 || narg - iarg != 7 || strlen(arg[iarg + 2]) != 1 ||
+            !strchr("xyz", arg[iarg + 2][0]))
+            error->all(FLERR, sand_msg("fix ID all sand/contacts [MAXC] [compress TAG x|y|z SIGN AREA WINDOW FILE]"));
+        c_tag = utils::tnumeric(FLERR, arg[iarg + 1], false, lmp);
+        c_axis = arg[iarg + 2][0] - 'x';
+        c_sign = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
+        c_area = utils::numeric(FLERR, arg[iarg + 4], false, lmp);
+        c_window = utils::inumeric(FLERR, arg[iarg + 5], false, lmp);
+        if (c_window < 1 || !(c_area > 0)) error->all(FLERR, sand_msg("fix sand/contacts compress: WINDOW >= 1, AREA > 0"));
+        if (comm->me == 0) {
+            c_fp = fopen(arg[iarg + 6], "w");
+            if (!c_fp) error->one(FLERR, sand_msg("fix sand/contacts compress: cannot write %s", arg[iarg + 6]));
+            fprintf(c_fp, "# sand-lammps: the push of wall atom %ld over %.17g cm^2, the largest in each window of %d "
+                    "steps (sand's compression observer)\nstep,time_s,pressure_Pa,wall_contacts\n",
+                    (long)c_tag, c_area, c_window);
+        }
+        c_fmax = -INFINITY;
+    }
     if (maxc < 1) error->all(FLERR, sand_msg("fix sand/contacts: MAXC must be >= 1"));
     if (igroup != 0) error->all(FLERR, sand_msg("fix sand/contacts must be for group all"));
     restart_peratom = 1;
@@ -49,6 +69,7 @@ FixSandContacts::FixSandContacts(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
 
 FixSandContacts::~FixSandContacts()
 {
+    if (c_fp) fclose(c_fp);
     atom->delete_callback(id, Atom::GROW);
     atom->delete_callback(id, Atom::RESTART);
 }
@@ -94,9 +115,29 @@ void FixSandContacts::post_force(int)
             ft[i][3 + d] = t[i][d];
         }
     ft_valid = true;
+    if (c_tag) compress_sample();
     double p = wall_power();
     tally.work_walls -= 0.5 * update->dt * (power_prev + p);
     power_prev = p;
+}
+
+void FixSandContacts::compress_sample()
+{
+    double loc[2] = {-INFINITY, 0.0}, all[2];
+    int w = atom->map(c_tag);
+    if (w >= 0 && w < atom->nlocal) {
+        loc[0] = c_sign * atom->f[w][c_axis];
+        loc[1] = (double)(hist[w].size() / REC);
+    }
+    MPI_Allreduce(loc, all, 2, MPI_DOUBLE, MPI_MAX, world);
+    c_fmax = std::max(c_fmax, all[0]);
+    c_contacts = all[1];
+    if (++c_steps < c_window) return;
+    if (c_fp)
+        fprintf(c_fp, "%ld,%.17g,%.17g,%.0f\n", (long)update->ntimestep, update->atime + update->dt * (update->ntimestep - update->atimestep),
+                0.1 * c_fmax / c_area, c_contacts);
+    c_steps = 0;
+    c_fmax = -INFINITY;
 }
 
 void FixSandContacts::end_of_step()

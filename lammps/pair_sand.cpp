@@ -165,8 +165,10 @@ void PairSand::compute(int eflag, int vflag)
             int live = rec != nullptr;
             if (!live) {
                 double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
-                double rr = radius[i] + radius[j];
-                if (dx * dx + dy * dy + dz * dz > rr * rr) continue;   // no touch yet
+                // no touch yet, with a margin: the law decides at the
+                // touch itself (r_i + r_j - |d| < 0, as the engine)
+                double rr = (radius[i] + radius[j]) * (1.0 + 1e-9);
+                if (dx * dx + dy * dy + dz * dz > rr * rr) continue;
             }
             sand_law_state st;
             if (live) memcpy(&st, rec + 1, sizeof st);

@@ -125,6 +125,14 @@ class FixSandContacts : public Fix {
 
  private:
     double wall_power();           // sum f.v over the owned wall atoms
+    // `compress TAG AXIS SIGN AREA WINDOW FILE`: per window of steps, the
+    // largest push of wall atom TAG (SIGN f[AXIS]) over AREA as a pressure
+    // and its contacts, as sand's compression observer records them
+    tagint c_tag = 0;
+    int c_axis = 2, c_window = 10, c_steps = 0;
+    double c_sign = 1.0, c_area = 1.0, c_fmax = 0.0, c_contacts = 0.0;
+    FILE *c_fp = nullptr;
+    void compress_sample();
     double power_prev = 0.0;
     double vec[SAND_ENERGY_TERMS_MAX + 4];
     bigint vec_step = -1;

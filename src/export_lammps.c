@@ -127,7 +127,19 @@ static int write_deck(FILE *fp, const sand_scene *s, const sand_sim *sim, const 
             if (ty->wall[a] && ty->wall[b]) fprintf(fp, "neigh_modify    exclude type %d %d\n", a + 1, b + 1);
     fprintf(fp, "neighbor        %.17g bin  # sand's skin\n", skin);
     fprintf(fp, "neigh_modify    delay 0 every 1 check yes\n");
-    fprintf(fp, "fix             sandc all sand/contacts\n");
+    /* a compression scene: the moving wall's push, per window as sand's
+     * observer takes it (sand-lammps-phi gives the filling factor of the
+     * frames) */
+    sand_compress_opts co;
+    int compress = (s->observers & SAND_OBS_COMPRESSION) && nw == 2 &&
+                   sand_scene_compress_opts(s, sim, &co) == SAND_OK && co.area0 > 0;
+    double push = 0;
+    if (compress) {
+        push = sand_sim_wall(sim, co.fixed)->x[co.axis] > sand_sim_wall(sim, co.moving)->x[co.axis] ? -1.0 : 1.0;
+        fprintf(fp, "fix             sandc all sand/contacts compress %zu %c %g %.17g %zu ${dir}/compression-lammps.csv\n",
+                n + co.moving + 1, "xyz"[co.axis], push, co.area0, co.window);
+    } else
+        fprintf(fp, "fix             sandc all sand/contacts\n");
     fprintf(fp, "fix             move grains nve/sphere\n");
     if (nw) {
         fprintf(fp, "group           walls union");
@@ -155,16 +167,12 @@ static int write_deck(FILE *fp, const sand_scene *s, const sand_sim *sim, const 
     for (size_t k = 0; k < nw; k++) fprintf(fp, " v_w%zux v_w%zuf", k, k);
     fprintf(fp, "\nthermo_modify   format float %%.17g\n");
     fprintf(fp, "thermo          %ld\n", every);
-    if ((s->observers & SAND_OBS_COMPRESSION) && s->output.compression_stop > 0 && nw == 2) {
-        sand_compress_opts o;
-        if (sand_scene_compress_opts(s, sim, &o) == SAND_OK && o.area0 > 0) {
-            /* sand run stops at this pressure on the moving wall (0.1 Pa per dyn/cm^2) */
-            double sgn = sand_sim_wall(sim, o.moving)->v[o.axis] < 0 ? 1.0 : -1.0;
-            fprintf(fp, "variable        P equal %.17g*v_w%zuf/%.17g*0.1   # Pa on the moving wall\n", sgn, o.moving,
-                    o.area0);
-            fprintf(fp, "fix             stop all halt %ld v_P > %.17g error continue\n", every,
-                    s->output.compression_stop);
-        }
+    if (compress && s->output.compression_stop > 0) {
+        /* sand run stops at this pressure on the moving wall (0.1 Pa per dyn/cm^2) */
+        fprintf(fp, "variable        P equal %g*v_w%zuf/%.17g*0.1   # Pa on the moving wall\n", push, co.moving,
+                co.area0);
+        fprintf(fp, "fix             stop all halt %ld v_P > %.17g error continue\n", every,
+                s->output.compression_stop);
     }
     if (s->output.xyz_interval > 0) {
         long fe = (long)fmax(1.0, floor(s->output.xyz_interval / dt + 0.5));
