@@ -160,7 +160,8 @@ void FixSandContacts::end_of_step()
         }
         A.type = type[k.a] - 1;
         B.type = type[k.b] - 1;
-        sand_law_kick_apply(pair->law, &k.k, &A, &B, k.a < nlocal ? &tally : nullptr);
+        if (sand_law_kick_apply(pair->law, &k.k, &A, &B, k.a < nlocal ? &tally : nullptr))
+            error->one(FLERR, sand_msg("fix sand/contacts: %s", sand_errmsg()));
         // ghosts too: a later kick on the same grain sees this one
         for (int d = 0; d < 3; d++) v[k.a][d] = A.v[d];
         if (!pair->is_wall(type[k.b]))

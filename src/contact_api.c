@@ -303,13 +303,13 @@ int sand_law_pair(sand_law *law, const sand_law_body *i, const sand_law_body *j,
     return SAND_OK;
 }
 
-void sand_law_kick_apply(sand_law *law, const sand_law_kick *k, sand_law_body *i,
-                         sand_law_body *j, sand_law_tally *acc)
+int sand_law_kick_apply(sand_law *law, const sand_law_kick *k, sand_law_body *i,
+                        sand_law_body *j, sand_law_tally *acc)
 {
     sand_sim *s = &law->s;
     int wall = load_pair(law, i, j);
     books_clear(s);
-    if (sand_grow((void **)&s->fix, &s->capfix, 1, sizeof *s->fix)) return;
+    if (sand_grow((void **)&s->fix, &s->capfix, 1, sizeof *s->fix)) return SAND_ENOMEM;
     sim_fix *f = &s->fix[0];
     memset(f, 0, sizeof *f);
     f->i = 0; f->j = wall ? 0 : 1; f->j_is_wall = wall;
@@ -324,6 +324,7 @@ void sand_law_kick_apply(sand_law *law, const sand_law_kick *k, sand_law_body *i
     memcpy(i->v, law->g[0].v, sizeof i->v);
     if (!wall) memcpy(j->v, law->g[1].v, sizeof j->v);
     tally_add(acc, s, 0, 0);
+    return SAND_OK;
 }
 
 double sand_law_pot(const sand_law *law, int a, int b, const sand_law_state *c,

@@ -116,9 +116,10 @@ static int write_deck(FILE *fp, const sand_scene *s, const sand_sim *sim, const 
     for (int k = 0; k < ty->n; k++) if (!ty->wall[k]) fprintf(fp, " %d", k + 1);
     fprintf(fp, "\n");
     for (size_t k = 0; k < nw; k++) fprintf(fp, "group           wall%zu id %zu\n", k, n + k + 1);
-    /* a wall sphere's centre lies far from the grains: cut the box where
-     * the atoms are, so that each rank owns its share of the grains */
-    fprintf(fp, "balance         1.05 shift xyz 20 1.02\n");
+    /* No `balance`: with it (before pair_style, so with no ghost cutoff
+     * yet) a 2-rank run of cake-compress formed a wall's contact at t = 0
+     * one step late; without it the ranks cut the box (wall centres
+     * included) evenly, which splits a cake between two facing walls fairly. */
     fprintf(fp, "pair_style      sand ${dir}/scene.cfg\n");
     for (int k = 0; k < ty->n; k++)
         fprintf(fp, "pair_coeff      %d %d %s %.17g\n", k + 1, k + 1, ty->wall[k] ? "wall" : "grain", ty->r[k]);

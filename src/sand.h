@@ -649,9 +649,9 @@ int sand_law_pair(sand_law *law, const sand_law_body *i, const sand_law_body *j,
                   sand_law_state *c, int *live, double fi[3], double ti[3], double fj[3],
                   double tj[3], sand_law_kick *kick, int *nkick, sand_law_tally *acc);
 /* Apply a kick to the velocities of i and j (j a wall: only i moves, and
- * the wall's work goes to acc). */
-void sand_law_kick_apply(sand_law *law, const sand_law_kick *k, sand_law_body *i,
-                         sand_law_body *j, sand_law_tally *acc);
+ * the wall's work goes to acc). SAND_OK or SAND_ENOMEM. */
+int sand_law_kick_apply(sand_law *law, const sand_law_kick *k, sand_law_body *i,
+                        sand_law_body *j, sand_law_tally *acc);
 /* The potential energy a live contact of types a, b holds, per channel
  * (pot, SAND_NCHANNELS) and in total (returned) [erg]. */
 double sand_law_pot(const sand_law *law, int a, int b, const sand_law_state *c,

@@ -85,7 +85,7 @@ static void run_case(const case_t *cs)
                 b[k].v[d] += 0.5 * dt * inv_m[k] * f[k][d];
                 b[k].w[d] += 0.5 * dt * inv_I[k] * t[k][d];
             }
-        if (nk) sand_law_kick_apply(law, &kick, &b[0], &b[1], &acc);
+        if (nk) MUST(sand_law_kick_apply(law, &kick, &b[0], &b[1], &acc));
         max_live |= live;
 
         MUST(sand_sim_step(sim));
