@@ -2,8 +2,8 @@
 ACLOCAL_AMFLAGS = -I m4
 ARFLAGS = cr
 AM_CPPFLAGS = -I$(top_srcdir)/src -I$(top_srcdir)/reference -I$(top_srcdir)/tests
-AM_CFLAGS = -std=c11 $(WARN_CFLAGS) $(SAND_CFLAGS_SAN) $(GSL_CFLAGS) $(LIBCONFIG_CFLAGS)
-AM_LDFLAGS = $(SAND_CFLAGS_SAN)
+AM_CFLAGS = -std=c11 $(WARN_CFLAGS) $(SAND_CFLAGS_SAN) $(GSL_CFLAGS) $(LIBCONFIG_CFLAGS) $(OPENMP_CFLAGS)
+AM_LDFLAGS = $(SAND_CFLAGS_SAN) $(OPENMP_CFLAGS)
 
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
 SH_LOG_DRIVER = $(LOG_DRIVER)

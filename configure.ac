@@ -16,6 +16,10 @@ AC_PROG_RANLIB
 
 AC_SEARCH_LIBS([sqrt], [m])
 
+# OpenMP for the engine's loops over grains and contacts (src/sim_internal.h:
+# results bit for bit the same for any thread count); without it, one thread.
+AC_OPENMP
+
 # GSL: quadrature, root finding, least squares.
 PKG_CHECK_MODULES([GSL], [gsl >= 2.5], [],
   [AC_MSG_ERROR([GSL not found: install the Debian package libgsl-dev])])

@@ -525,6 +525,11 @@ int sand_sim_set_allow_coarse(sand_sim *sim, int allow);
  * Checked every check_every steps (default 1000) and at the end of each
  * sand_sim_run. */
 int sand_sim_set_energy_check(sand_sim *sim, double tol, uint64_t check_every);
+/* Threads of the force and integration loops (OpenMP; 0, the default:
+ * OMP_NUM_THREADS, else every core; a build without OpenMP runs one).
+ * The results are bit for bit the same for any count: each contact is
+ * evaluated on its own and every sum is taken in the contacts' order. */
+int sand_sim_set_threads(sand_sim *sim, int threads);
 
 /* Observers of events; mask of (1u << kind) bits. */
 int sand_sim_add_observer(sand_sim *sim, unsigned mask, sand_observer_fn fn, void *ctx);
@@ -856,6 +861,7 @@ typedef struct sand_scene {
         int allow_coarse;        /* accept a step below the integrator's floor
                                     (sand_sim_set_allow_coarse) */
         double max_steps;        /* refuse a run of more steps than this */
+        long threads;            /* sand_sim_set_threads; 0: OMP_NUM_THREADS */
     } time;
     unsigned observers;          /* SAND_OBS_* */
     struct {

@@ -247,6 +247,10 @@ const scene_field sand_scene_fields[] = {
      * duration mistyped by decades asks for far more. */
     {.path = "time.max_steps", .type = SF_DOUBLE, AT(double, time.max_steps), .lo = 1, .hi = 1e300, .def = 1e9,
      .doc = "a run of more steps (duration / dt) is refused: raise it to run one"},
+    /* The results are bit for bit the same for any count (sim_internal.h). */
+    {.path = "time.threads", .type = SF_LONG, AT(long, time.threads), .lo = 0, .hi = 1024,
+     .flags = SF_ZERO_UNSET, .def = 0, .sdef = "OMP_NUM_THREADS",
+     .doc = "threads of the force and integration loops (results are the same for any count)"},
 
     {.path = "observers", .type = SF_MASK, AT(unsigned, observers), .names = &sand_scene_observers,
      .def = SAND_OBS_ENERGIES, .doc = "what series.csv records besides the time"},

@@ -181,6 +181,7 @@ int sand_scene_build(const sand_scene *s, sand_sim **out)
     if ((rc = sand_sim_set_integrator(sim, s->time.integrator)) ||
         (rc = sand_sim_set_steps_per_period(sim, s->time.steps_per_period)) ||
         (rc = sand_sim_set_allow_coarse(sim, s->time.allow_coarse)) ||
+        (rc = sand_sim_set_threads(sim, (int)s->time.threads)) ||
         (s->time.dt > 0 && (rc = sand_sim_set_dt(sim, s->time.dt))))
         goto out;
 out:

@@ -33,7 +33,7 @@ void sand_sim_free(sand_sim *s)
     free(s->g); free(s->id); free(s->slot); free(s->load); free(s->w);
     free(s->sort_key); free(s->sort_g); free(s->rot);
     free(s->pgg); free(s->pgw);
-    free(s->c);
+    free(s->c); free(s->ce); free(s->scan); free(s->gc_start); free(s->gc_k); free(s->wc_k);
     free(s->nb_start); free(s->nb_j); free(s->nb_c);
     free(s->wnb_start); free(s->wnb_i); free(s->wnb_c);
     free(s->x_built); free(s->xw_built);
@@ -260,6 +260,13 @@ int sand_sim_set_energy_check(sand_sim *s, double tol, uint64_t every)
     if (every == 0) return sand_error(SAND_EINVAL, "energy check interval must be >= 1 step");
     s->energy_tol = tol;
     s->check_every = every;
+    return SAND_OK;
+}
+
+int sand_sim_set_threads(sand_sim *s, int threads)
+{
+    if (threads < 0) return sand_error(SAND_EINVAL, "threads must be >= 0 (0: OMP_NUM_THREADS; got %d)", threads);
+    s->threads = threads;
     return SAND_OK;
 }
 

@@ -119,6 +119,7 @@ static int grains_reorder(sand_sim *sim, const double lo[3], double h, const siz
         for (size_t k = 0; k < nc; k++) tc[k] = sim->c[key[2 * k + 1]];
         memcpy(sim->c, tc, nc * sizeof *tc);
     }
+    sim->gc_valid = 0;   /* the contacts' grains, or order, changed */
     return SAND_OK;
 }
 
@@ -297,7 +298,11 @@ int sand_cells_update(sand_sim *sim)
 {
     /* Rebuild when the largest displacement since the build exceeds skin/2. */
     double lim = 0.25 * sim->skin * sim->skin, worst = 0;
-    for (size_t i = 0; i < sim->n; i++) {
+    size_t n = sim->n;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(sim_threads(sim)) if (n >= SIM_PARALLEL_MIN) reduction(max : worst)
+#endif
+    for (size_t i = 0; i < n; i++) {
         const double *x = sim->g[i].x, *b = sim->x_built[i];
         double d0 = x[0] - b[0], d1 = x[1] - b[1], d2 = x[2] - b[2];
         double d = d0 * d0 + d1 * d1 + d2 * d2;

@@ -45,8 +45,9 @@ typedef struct sim_channel {
     /* The pair constants it needs, into pc (at prepare). */
     void (*pair)(const sand_sim *sim, sim_pairc *pc);
     /* Its force along the normal [dyn] (> 0 repulsive) at overlap delta;
-     * keeps what it needs in c. */
-    double (*normal)(sand_sim *sim, sim_contact *c, double delta);
+     * keeps what it needs in c (and touches nothing else: contacts are
+     * evaluated in parallel). */
+    double (*normal)(const sand_sim *sim, sim_contact *c, double delta);
     /* Potential energy held in c at its last evaluation [erg], measured
      * from the contact's formation. */
     double (*pot)(const sim_contact *c);
@@ -83,10 +84,14 @@ SAND_INTERNAL extern const sim_channel sand_channel_damping;  /* sim_damping.c *
 SAND_INTERNAL void sand_channels_prepare(sand_sim *sim);
 
 /* The springs of contact c (sim_springs.c; at least one spring channel
- * on): slips, their losses and events, and the forces and torques added
- * to f (on j), ti, tj. L: the distance of the centres. */
-SAND_INTERNAL int sand_springs_update(sand_sim *sim, sim_contact *c, double L, double f[3],
-                                      double ti[3], double tj[3]);
+ * on): slips (the bits of the channels that slipped, into *slipped, and
+ * each one's loss into loss[channel]; the caller takes them and their
+ * events), and the forces and torques added to f (on j), ti, tj. L: the
+ * distance of the centres. Touches c alone: contacts are evaluated in
+ * parallel. */
+SAND_INTERNAL void sand_springs_update(const sand_sim *sim, sim_contact *c, double L, double f[3],
+                                       double ti[3], double tj[3], double loss[SAND_NCHANNELS],
+                                       unsigned *slipped);
 /* The energy the springs of contact c leave when it breaks after a drift
  * to the normal n: their energy at the last evaluation less the work
  * they did over the drift by the integrator's rule (only the old forces

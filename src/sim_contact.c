@@ -58,28 +58,72 @@ static inline void normal_losses(sand_sim *sim, const double fn_old[SAND_NCHANNE
     }
 }
 
-/* Apply a force pair to the grains / wall: f on j, -f on i. */
-static inline void apply(sand_sim *sim, const sim_contact *c, const double f[3],
-                         const double ti[3], const double tj[3])
+/* Each grain's contacts, in the contacts' order, and the wall contacts
+ * (sim->gc_*: a counting sort over the contacts). */
+static int gather_lists(sand_sim *sim)
 {
-    const sand_contact *q = &c->pub;
-    sand_grain *gi = &sim->g[c->i];
-    for (int k = 0; k < 3; k++) { gi->f[k] -= f[k]; gi->t[k] += ti[k]; }
-    if (q->j_is_wall) {
+    size_t n = sim->n, nc = sim->nc;
+    if (sand_grow((void **)&sim->gc_start, &sim->gc_start_cap, n + 2, sizeof *sim->gc_start) ||
+        sand_grow((void **)&sim->gc_k, &sim->gc_k_cap, 2 * nc + 1, sizeof *sim->gc_k) ||
+        sand_grow((void **)&sim->wc_k, &sim->wc_k_cap, nc + 1, sizeof *sim->wc_k))
+        return SAND_ENOMEM;
+    size_t *start = sim->gc_start;   /* start[i + 1]: grain i's count, then where it fills */
+    memset(start, 0, (n + 2) * sizeof *start);
+    sim->nwc = 0;
+    for (size_t k = 0; k < nc; k++) {
+        start[sim->c[k].i + 1]++;
+        if (sim->c[k].pub.j_is_wall) sim->wc_k[sim->nwc++] = k;
+        else start[sim->c[k].j + 1]++;
+    }
+    for (size_t i = 0; i < n; i++) start[i + 1] += start[i];
+    for (size_t k = 0; k < nc; k++) {
+        const sim_contact *c = &sim->c[k];
+        sim->gc_k[start[c->i]++] = 2 * k;
+        if (!c->pub.j_is_wall) sim->gc_k[start[c->j]++] = 2 * k + 1;
+    }
+    for (size_t i = n; i > 0; i--) start[i] = start[i - 1];   /* back to the starts */
+    start[0] = 0;
+    sim->gc_valid = 1;
+    return SAND_OK;
+}
+
+/* The contacts' forces on the bodies: f on j, -f on i, and the torques;
+ * each grain's sum in the contacts' order (in parallel over grains), each
+ * wall's in the order of its contacts. */
+static int forces_gather(sand_sim *sim)
+{
+    if (!sim->gc_valid && gather_lists(sim)) return SAND_ENOMEM;
+    size_t n = sim->n;
+    const sim_ceval *ce = sim->ce;
+    const size_t *start = sim->gc_start, *gk = sim->gc_k;
+    SIM_PARALLEL_FOR(sim, n)
+    for (size_t i = 0; i < n; i++) {
+        sand_grain *g = &sim->g[i];
+        for (size_t q = start[i]; q < start[i + 1]; q++) {
+            const sim_ceval *e = &ce[gk[q] >> 1];
+            if (gk[q] & 1) {
+                for (int k = 0; k < 3; k++) { g->f[k] += e->f[k]; g->t[k] += e->tj[k]; }
+            } else {
+                for (int k = 0; k < 3; k++) { g->f[k] -= e->f[k]; g->t[k] += e->ti[k]; }
+            }
+        }
+    }
+    for (size_t q = 0; q < sim->nwc; q++) {
+        const sim_contact *c = &sim->c[sim->wc_k[q]];
+        const sim_ceval *e = &ce[sim->wc_k[q]];
         sand_wall *w = &sim->w[c->j];
-        for (int k = 0; k < 3; k++) { w->f[k] += f[k]; w->t[k] += tj[k]; }
+        for (int k = 0; k < 3; k++) { w->f[k] += e->f[k]; w->t[k] += e->tj[k]; }
         if (w->is_plane) {
             /* a plane's torque about its point x: f acts at the contact
              * point x_i + (r_i - delta) n, on the plane */
+            const sand_grain *gi = &sim->g[c->i];
             double arm[3], tmp[3];
-            for (int k = 0; k < 3; k++) arm[k] = gi->x[k] + (gi->r - q->delta) * q->n[k] - w->x[k];
-            sand_cross3(arm, f, tmp);
+            for (int k = 0; k < 3; k++) arm[k] = gi->x[k] + (gi->r - c->pub.delta) * c->pub.n[k] - w->x[k];
+            sand_cross3(arm, e->f, tmp);
             for (int k = 0; k < 3; k++) w->t[k] += tmp[k];
         }
-    } else {
-        sand_grain *gj = &sim->g[c->j];
-        for (int k = 0; k < 3; k++) { gj->f[k] += f[k]; gj->t[k] += tj[k]; }
     }
+    return SAND_OK;
 }
 
 /* Geometry of a pair: unit normal from i to j, distance, overlap. */
@@ -106,27 +150,47 @@ static inline double pair_geometry(const sand_sim *sim, size_t i, size_t j, int 
 }
 
 /* Force and torques of contact c at overlap delta (normal n already in c,
- * distance L) from every channel that is on, applied to its bodies; each
- * channel keeps in c what the next step needs. */
-static int contact_force(sand_sim *sim, sim_contact *c, double delta, double L)
+ * distance L) from every channel that is on, into its record e; each
+ * channel keeps in c what the next step needs. Touches c and e alone
+ * (contacts are evaluated in parallel); contact_take does the rest. */
+static void contact_force(const sand_sim *sim, sim_contact *c, sim_ceval *e, double delta, double L)
 {
     sand_contact *q = &c->pub;
-    double f[3], ti[3] = {0, 0, 0}, tj[3] = {0, 0, 0};
     double Fn = 0.0;
     q->delta = delta;
     for (int m = 0; m < sim->n_normal; m++) {
         int k = sim->on_normal[m];
         c->fn[k] = sim->rows[k]->normal(sim, c, delta);
-        sim->counts.evals[k]++;
         Fn += c->fn[k];
     }
-    for (int k = 0; k < 3; k++) f[k] = Fn * q->n[k];
-    if (sim->n_spring) {
-        int rc = sand_springs_update(sim, c, L, f, ti, tj);
+    for (int k = 0; k < 3; k++) {
+        e->f[k] = Fn * q->n[k];
+        e->ti[k] = e->tj[k] = 0.0;
+    }
+    e->slipped = 0;
+    if (sim->n_spring) sand_springs_update(sim, c, L, e->f, e->ti, e->tj, e->loss, &e->slipped);
+    c->delta_prev = delta;
+}
+
+/* Evaluations of n contacts, counted per channel. */
+static void evals_count(sand_sim *sim, uint64_t n)
+{
+    for (int m = 0; m < sim->n_normal; m++) sim->counts.evals[sim->on_normal[m]] += n;
+    for (int m = 0; m < sim->n_spring; m++) sim->counts.evals[sim->on_spring[m]] += n;
+}
+
+/* The serial part of an evaluation, in the contacts' order: the slips'
+ * losses and events. */
+static int contact_take(sand_sim *sim, const sim_contact *c, const sim_ceval *e)
+{
+    for (int m = 0; e->slipped && m < sim->n_spring; m++) {
+        int k = sim->on_spring[m];
+        if (!(e->slipped & 1u << k)) continue;
+        sim->e.diss[k] += e->loss[k];
+        sim->counts.events[k]++;
+        int rc = sand_event_push(sim, sim->rows[k]->info.event, c->i, c->j, c->pub.j_is_wall, e->loss[k]);
         if (rc) return rc;
     }
-    apply(sim, c, f, ti, tj);
-    c->delta_prev = delta;
     return SAND_OK;
 }
 
@@ -139,11 +203,13 @@ static void contact_remove(sand_sim *sim, size_t k)
     size_t last = sim->nc - 1;
     if (k != last) {
         sim->c[k] = sim->c[last];
+        sim->ce[k] = sim->ce[last];
         sim_contact *m = &sim->c[k];
         if (m->pub.j_is_wall) sim->wnb_c[m->nb] = (long)k;
         else sim->nb_c[m->nb] = (long)k;
     }
     sim->nc--;
+    sim->gc_valid = 0;
 }
 
 static const sim_pairc *pair_of(const sand_sim *sim, size_t i, size_t j, int wall)
@@ -157,10 +223,13 @@ static const sim_pairc *pair_of(const sand_sim *sim, size_t i, size_t j, int wal
 static sim_contact *contact_new(sand_sim *sim, size_t i, size_t j, int wall, long nb,
                                 const double n[3], double delta)
 {
-    if (sand_grow((void **)&sim->c, &sim->capc, sim->nc + 1, sizeof *sim->c)) return NULL;
+    if (sand_grow((void **)&sim->c, &sim->capc, sim->nc + 1, sizeof *sim->c) ||
+        sand_grow((void **)&sim->ce, &sim->capce, sim->nc + 1, sizeof *sim->ce))
+        return NULL;
     size_t k = sim->nc++;
     sim_contact *c = &sim->c[k];
     memset(c, 0, sizeof *c);
+    sim->gc_valid = 0;
     /* Orient the contact from the lower to the higher user index (the
      * internal order is spatial, sim_cells.c): the same i, j and normal as
      * without the reordering. */
@@ -217,7 +286,9 @@ static int contact_form(sand_sim *sim, size_t i, size_t j, int wall, long nb,
 
     sim_contact *c = contact_new(sim, i, j, wall, nb, n, delta);
     if (!c) return SAND_ENOMEM;
-    int rc = contact_force(sim, c, delta, L);
+    contact_force(sim, c, &sim->ce[c - sim->c], delta, L);
+    evals_count(sim, 1);
+    int rc = contact_take(sim, c, &sim->ce[c - sim->c]);
     if (rc) return rc;
     sim->counts.made++;
     rc = sand_event_push(sim, SAND_EV_MADE, c->i, c->j, wall, 0.0);
@@ -294,25 +365,44 @@ static int contact_break(sand_sim *sim, size_t k, double delta, const double n[3
     return SAND_OK;
 }
 
+/* Whether grain i has an open neighbour-list entry that now overlaps. */
+static int grain_touches(const sand_sim *sim, size_t i)
+{
+    for (size_t e = sim->nb_start[i]; e < sim->nb_start[i + 1]; e++) {
+        if (sim->nb_c[e] >= 0) continue;
+        double L, n[3];
+        if (pair_geometry(sim, i, sim->nb_j[e], 0, n, &L) >= 0) return 1;
+    }
+    return 0;
+}
+
 /* Open neighbour-list entries that now overlap become contacts: during
  * the run by contact_form (event, energy fixes, fast-impact check), at
- * t = 0 (initial) silently. Grain pairs first, then grain-wall pairs. */
+ * t = 0 (initial) silently. Grain pairs first, then grain-wall pairs.
+ * The grains with an overlap are found in parallel, the contacts made in
+ * the grains' order. */
 static int contacts_scan(sand_sim *sim, int initial)
 {
-    for (size_t i = 0, w = 0; i < sim->n || w < sim->nw;) {
-        int wall = i >= sim->n;
+    size_t n = sim->n;
+    if (sand_grow((void **)&sim->scan, &sim->capscan, n + 1, 1)) return SAND_ENOMEM;
+    unsigned char *touch = sim->scan;
+    SIM_PARALLEL_FOR(sim, n)
+    for (size_t i = 0; i < n; i++) touch[i] = (unsigned char)grain_touches(sim, i);
+    for (size_t i = 0, w = 0; i < n || w < sim->nw;) {
+        int wall = i >= n;
+        if (!wall && !touch[i]) { i++; continue; }
         size_t e0 = wall ? sim->wnb_start[w] : sim->nb_start[i];
         size_t e1 = wall ? sim->wnb_start[w + 1] : sim->nb_start[i + 1];
         for (size_t e = e0; e < e1; e++) {
             if ((wall ? sim->wnb_c[e] : sim->nb_c[e]) >= 0) continue;
             size_t a = wall ? sim->wnb_i[e] : i, b = wall ? w : sim->nb_j[e];
-            double L, n[3];
-            double delta = pair_geometry(sim, a, b, wall, n, &L);
+            double L, n3[3];
+            double delta = pair_geometry(sim, a, b, wall, n3, &L);
             if (delta < 0) continue;
             if (initial) {
-                if (!contact_new(sim, a, b, wall, (long)e, n, delta)) return SAND_ENOMEM;
+                if (!contact_new(sim, a, b, wall, (long)e, n3, delta)) return SAND_ENOMEM;
             } else {
-                int rc = contact_form(sim, a, b, wall, (long)e, n, delta, L);
+                int rc = contact_form(sim, a, b, wall, (long)e, n3, delta, L);
                 if (rc) return rc;
             }
         }
@@ -333,41 +423,75 @@ static inline int exact_step(const sand_sim *sim, double delta_prev, double delt
     return 0;
 }
 
+/* One existing contact, in parallel with the others: whether it breaks
+ * (then nothing else), else its forces, its dissipative normal losses and
+ * the energy of an exact step's fix, into its record e. */
+static void contact_eval(const sand_sim *sim, sim_contact *c, sim_ceval *e)
+{
+    sand_contact *q = &c->pub;
+    double L, n[3];
+    double delta = pair_geometry(sim, c->i, c->j, q->j_is_wall, n, &L);
+    e->broken = delta < -c->pc->p.delta_c;
+    if (e->broken) {
+        e->delta = delta;
+        memcpy(e->n, n, sizeof n);
+        return;
+    }
+    memcpy(q->n, n, sizeof n);
+    double delta_prev = c->delta_prev, fn_prev[SAND_NCHANNELS];
+    memcpy(fn_prev, c->fn, sizeof fn_prev);
+    /* A step the integrator cannot do accurately (the normal channel's
+     * near touch, sim_normal.c) gets the exact work V(delta_prev) -
+     * V(delta) instead of its own (only where the integrator's kinetic
+     * change is its weighted work: Verlet, not Euler). One comparison on
+     * other steps. */
+    int exact = exact_step(sim, delta_prev, delta);
+    double V_prev = exact ? normal_pot(sim, c) : 0.0;
+    contact_force(sim, c, e, delta, L);
+    double dd = delta - delta_prev;
+    for (int m = 0; m < sim->n_dnorm; m++) {
+        int k = sim->on_dnorm[m];
+        e->loss[k] = sim_work_against(sim, fn_prev[k], c->fn[k], dd);
+    }
+    e->exact = (unsigned char)exact;
+    if (exact) {
+        e->sign = delta > delta_prev ? -1.0 : 1.0;
+        e->dE = (V_prev - normal_pot(sim, c)) +
+                sim_work_against(sim, normal_force_of(sim, fn_prev), normal_force_of(sim, c->fn), dd);
+    }
+}
+
 int sand_contacts_update(sand_sim *sim)
 {
     int rc;
-    /* Existing contacts: break, or force. */
+    size_t nc = sim->nc;
+    if (sand_grow((void **)&sim->ce, &sim->capce, nc + 1, sizeof *sim->ce)) return SAND_ENOMEM;
+    /* Existing contacts: each evaluated on its own, in parallel ... */
+    SIM_PARALLEL_FOR(sim, nc)
+    for (size_t k = 0; k < nc; k++) contact_eval(sim, &sim->c[k], &sim->ce[k]);
+    /* ... then, in their order, broken or taken: the losses, events and
+     * fixes in the order of a serial loop, whatever the threads. */
+    uint64_t taken = 0;
     for (size_t k = 0; k < sim->nc;) {
         sim_contact *c = &sim->c[k];
-        sand_contact *q = &c->pub;
-        double L, n[3];
-        double delta = pair_geometry(sim, c->i, c->j, q->j_is_wall, n, &L);
-        if (delta < -c->pc->p.delta_c) {
-            if ((rc = contact_break(sim, k, delta, n))) return rc;
-            continue;
+        const sim_ceval *e = &sim->ce[k];
+        if (e->broken) {
+            if ((rc = contact_break(sim, k, e->delta, e->n))) return rc;
+            continue;   /* the last contact, evaluated, is now k */
         }
-        memcpy(q->n, n, sizeof n);
-        double delta_prev = c->delta_prev, fn_prev[SAND_NCHANNELS];
-        memcpy(fn_prev, c->fn, sizeof fn_prev);
-        /* A step the integrator cannot do accurately (the normal channel's
-         * near touch, sim_normal.c) gets the exact work V(delta_prev) -
-         * V(delta) instead of its own (only where the integrator's
-         * kinetic change is its weighted work: Verlet, not Euler). One
-         * comparison on other steps. */
-        int exact = exact_step(sim, delta_prev, delta);
-        double V_prev = exact ? normal_pot(sim, c) : 0.0;
-        if ((rc = contact_force(sim, c, delta, L))) return rc;
-        normal_losses(sim, fn_prev, c->fn, delta - delta_prev);
-        if (exact) {
-            sim_fix f = fix_of(c, delta > delta_prev ? -1.0 : 1.0);
-            f.dE = (V_prev - normal_pot(sim, c)) +
-                   sim_work_against(sim, normal_force_of(sim, fn_prev), normal_force_of(sim, c->fn),
-                                    delta - delta_prev);
+        taken++;
+        if (e->slipped && (rc = contact_take(sim, c, e))) return rc;
+        for (int m = 0; m < sim->n_dnorm; m++) sim->e.diss[sim->on_dnorm[m]] += e->loss[sim->on_dnorm[m]];
+        if (e->exact) {
+            sim_fix f = fix_of(c, e->sign);
+            f.dE = e->dE;
             if ((rc = fix_push(sim, &f))) return rc;
         }
         k++;
     }
-    return contacts_scan(sim, 0);
+    evals_count(sim, taken);
+    if ((rc = contacts_scan(sim, 0))) return rc;
+    return forces_gather(sim);
 }
 
 int sand_contacts_initial(sand_sim *sim)

@@ -26,7 +26,7 @@ static void damping_pair(const sand_sim *sim, sim_pairc *pc)
 }
 
 /* PD08 eq. 11: F = -c v_z along the normal: resists d delta/dt = -u. */
-static double damping_force(sand_sim *sim, sim_contact *c, double delta)
+static double damping_force(const sand_sim *sim, sim_contact *c, double delta)
 {
     (void)delta;
     double u = sim_rel_normal_velocity(sim, c->i, c->j, c->pub.j_is_wall, c->pub.n);

@@ -19,7 +19,9 @@ static void kick(sand_sim *sim, double h)
         a_t[t] = h * sim->type_inv_m[t];
         b_t[t] = h * sim->type_inv_I[t];
     }
-    for (size_t i = 0; i < sim->n; i++) {
+    size_t n = sim->n;
+    SIM_PARALLEL_FOR(sim, n)
+    for (size_t i = 0; i < n; i++) {
         sand_grain *g = &sim->g[i];
         double a = a_t[g->type], b = b_t[g->type];
         for (int k = 0; k < 3; k++) {
@@ -31,12 +33,15 @@ static void kick(sand_sim *sim, double h)
 
 static void drift(sand_sim *sim, double dt)
 {
-    for (size_t i = 0; i < sim->n; i++) {
+    size_t n = sim->n, nc = sim->nc;
+    SIM_PARALLEL_FOR(sim, n)
+    for (size_t i = 0; i < n; i++) {
         sand_grain *g = &sim->g[i];
         for (int k = 0; k < 3; k++) g->x[k] += dt * g->v[k];
     }
     if (sim->load) {
-        /* Work of constant external loads: F.dx + T.dtheta. */
+        /* Work of constant external loads: F.dx + T.dtheta (one sum, in
+         * the grains' order). */
         for (size_t i = 0; i < sim->n; i++) {
             const double *L = sim->load[i];
             const sand_grain *g = &sim->g[i];
@@ -52,8 +57,10 @@ static void drift(sand_sim *sim, double dt)
         /* Contact pointers turn with their grain (W07); walls do not turn.
          * Each grain's turn as a matrix once per grain (sand_rotation). */
         double (*A)[9] = sim->rot;
-        for (size_t i = 0; i < sim->n; i++) sand_rotation(A[i], sim->g[i].w, dt);
-        for (size_t k = 0; k < sim->nc; k++) {
+        SIM_PARALLEL_FOR(sim, n)
+        for (size_t i = 0; i < n; i++) sand_rotation(A[i], sim->g[i].w, dt);
+        SIM_PARALLEL_FOR(sim, nc)
+        for (size_t k = 0; k < nc; k++) {
             sand_contact *q = &sim->c[k].pub;
             sand_rotate_by(q->n1, A[sim->c[k].i]);
             if (!q->j_is_wall) sand_rotate_by(q->n2, A[sim->c[k].j]);
@@ -62,7 +69,8 @@ static void drift(sand_sim *sim, double dt)
     if (sim->state & SIM_STATE_TWIST) {
         /* The twisting angle integrates the relative spin about the normal. */
         static const double zero[3] = {0, 0, 0};
-        for (size_t k = 0; k < sim->nc; k++) {
+        SIM_PARALLEL_FOR(sim, nc)
+        for (size_t k = 0; k < nc; k++) {
             sim_contact *c = &sim->c[k];
             sand_contact *q = &c->pub;
             const double *wi = sim->g[c->i].w;
@@ -75,7 +83,9 @@ static void drift(sand_sim *sim, double dt)
 
 int sand_integrate_forces(sand_sim *s)
 {
-    for (size_t i = 0; i < s->n; i++) {
+    size_t n = s->n;
+    SIM_PARALLEL_FOR(s, n)
+    for (size_t i = 0; i < n; i++) {
         sand_grain *g = &s->g[i];
         memset(g->f, 0, sizeof g->f);
         memset(g->t, 0, sizeof g->t);
@@ -86,12 +96,14 @@ int sand_integrate_forces(sand_sim *s)
     }
     int rc = sand_contacts_update(s);
     if (rc) return rc;
-    if (s->load)
-        for (size_t i = 0; i < s->n; i++)
+    if (s->load) {
+        SIM_PARALLEL_FOR(s, n)
+        for (size_t i = 0; i < n; i++)
             for (int k = 0; k < 3; k++) {
                 s->g[i].f[k] += s->load[i][k];
                 s->g[i].t[k] += s->load[i][3 + k];
             }
+    }
     return SAND_OK;
 }
 

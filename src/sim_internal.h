@@ -51,6 +51,21 @@ typedef struct sim_contact {
                          plane, from its point x (the limit of r_j n2 of a sphere) */
 } sim_contact;
 
+/* What one contact's evaluation leaves for the step's serial pass
+ * (sim_contact.c): the contacts are evaluated in parallel, each into its
+ * own record, and their forces, losses and events are then taken in the
+ * contacts' order, so that every sum is the same for any thread count. */
+typedef struct sim_ceval {
+    double f[3], ti[3], tj[3];   /* force on j (-f on i), torques on i, j */
+    double n[3], delta;          /* a break: the normal and overlap it broke at */
+    double loss[SAND_NCHANNELS]; /* this step's loss: the dissipative normal
+                                    channels', the slipped springs' */
+    double dE;                   /* exact step: the energy its fix adds ... */
+    double sign;                 /* ... and the fix's direction */
+    unsigned slipped;            /* springs (bits) that slipped */
+    unsigned char broken, exact;
+} sim_ceval;
+
 /* A velocity change to apply after the step (event energy corrections). */
 typedef struct sim_fix {
     size_t i, j;
@@ -134,6 +149,19 @@ struct sand_sim {
     /* contacts */
     sim_contact *c;
     size_t nc, capc;
+    sim_ceval *ce;       /* [capce >= nc] each contact's last evaluation (scratch) */
+    size_t capce;
+    unsigned char *scan; /* [n] grains with an open list entry now overlapping (scratch) */
+    size_t capscan;
+    /* Each grain's contacts in the contacts' order (CSR over grains: 2 k,
+     * or 2 k + 1 where the grain is the contact's j), and the contacts
+     * with a wall: the forces are gathered per grain in parallel, each
+     * summed in the contacts' order. Rebuilt when the contacts changed
+     * (gc_valid = 0: a contact made, broken or moved). Scratch. */
+    size_t *gc_start, *gc_k, *wc_k;
+    size_t gc_start_cap, gc_k_cap, wc_k_cap, nwc;
+    int gc_valid;
+    int threads;         /* threads of the force and integration loops (0: OpenMP's default) */
     /* neighbour list: CSR over grains, j > i; contact index or -1 */
     size_t *nb_start;    /* [n + 1] */
     size_t *nb_j;
@@ -168,6 +196,26 @@ struct sand_sim {
     sim_observer *obs;
     size_t nobs, capobs;
 };
+
+/* The threads of the engine's loops over grains and contacts (OpenMP):
+ * sand_sim_set_threads, else OMP_NUM_THREADS, else every core. Each
+ * iteration writes only its own grain or contact, and every sum over
+ * grains or contacts is taken afterwards in their order, so that the
+ * results are bit for bit those of one thread. Loops shorter than
+ * SIM_PARALLEL_MIN run on one (starting the threads costs more). */
+#define SIM_PARALLEL_MIN 512
+#ifdef _OPENMP
+#include <omp.h>
+static inline int sim_threads(const sand_sim *sim)
+{
+    return sim->threads > 0 ? sim->threads : omp_get_max_threads();
+}
+#define SIM_PRAGMA(x) _Pragma(#x)
+#define SIM_PARALLEL_FOR(sim, count) \
+    SIM_PRAGMA(omp parallel for schedule(static) num_threads(sim_threads(sim)) if ((count) >= SIM_PARALLEL_MIN))
+#else
+#define SIM_PARALLEL_FOR(sim, count)
+#endif
 
 /* The two bodies of a contact: j is a wall when `wall`. */
 static inline const double *sim_vel_j(const sand_sim *sim, size_t j, int wall)

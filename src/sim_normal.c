@@ -44,7 +44,7 @@ static double jkr_radius_warm(const sand_pair *p, double delta, double *y_io)
 
 /* F(a) of PD08 eq. 13: F = 4 F_c ((a/a0)^3 - (a/a0)^(3/2)) = 4 F_c y^3 (y^3 - 1),
  * y^2 = a/a0. The potential is evaluated only when asked (normal_pot). */
-static double normal_force(sand_sim *sim, sim_contact *c, double delta)
+static double normal_force(const sand_sim *sim, sim_contact *c, double delta)
 {
     (void)sim;
     const sand_pair *p = &c->pc->p;

@@ -223,8 +223,8 @@ static sim_tangent tangent_of(const sand_sim *sim, const sim_contact *c, double 
     return t;
 }
 
-int sand_springs_update(sand_sim *sim, sim_contact *c, double L, double f[3], double ti[3],
-                        double tj[3])
+void sand_springs_update(const sand_sim *sim, sim_contact *c, double L, double f[3], double ti[3],
+                         double tj[3], double loss[SAND_NCHANNELS], unsigned *slipped_out)
 {
     sand_contact *q = &c->pub;
     sim_tangent t = tangent_of(sim, c, L);
@@ -241,7 +241,6 @@ int sand_springs_update(sand_sim *sim, sim_contact *c, double L, double f[3], do
     unsigned slipped = 0;
     for (int m = 0; m < sim->n_spring; m++) {
         int k = sim->on_spring[m];
-        sim->counts.evals[k]++;
         if (sim->rows[k]->slip(sim, c, &t)) slipped |= 1u << k;
     }
     if (slipped) {
@@ -254,7 +253,8 @@ int sand_springs_update(sand_sim *sim, sim_contact *c, double L, double f[3], do
          * |s_pre - s_old|^2/2: in steady slip s_old and s_new sit at the
          * limit and the loss is then k s_crit per unit slip exactly, as
          * DT97 has it; subtracting it over-counted every slipping step by
-         * k |slip|^2/2, tests/test-steady-slip.c.) */
+         * k |slip|^2/2, tests/test-steady-slip.c.) The losses and their
+         * events are taken by the caller, in the contacts' order. */
         double D[SAND_NCHANNELS] = {0};
         int first = -1;
         for (int m = 0; m < sim->n_spring; m++) {
@@ -273,13 +273,10 @@ int sand_springs_update(sand_sim *sim, sim_contact *c, double L, double f[3], do
         }
         for (int m = 0; m < sim->n_spring; m++) {
             int k = sim->on_spring[m];
-            if (!(slipped & 1u << k)) continue;
-            sim->e.diss[k] += D[k];
-            sim->counts.events[k]++;
-            int rc = sand_event_push(sim, sim->rows[k]->info.event, c->i, c->j, q->j_is_wall, D[k]);
-            if (rc) return rc;
+            if (slipped & 1u << k) loss[k] = D[k];
         }
     }
+    *slipped_out = slipped;
     /* The state of this evaluation, the next one's old state; a spring
      * that is off keeps none. */
     c->phi_prev = q->phi;
@@ -288,7 +285,6 @@ int sand_springs_update(sand_sim *sim, sim_contact *c, double L, double f[3], do
     memcpy(q->zeta, (sim->channels & SAND_CH_SLIDE) ? t.zeta : zero, sizeof q->zeta);
     for (int m = 0; m < sim->n_spring; m++)
         sim->rows[sim->on_spring[m]]->force(c, &t, f, ti, tj);
-    return SAND_OK;
 }
 
 /* Over the breaking drift only the old forces acted (weight w_old), over

@@ -56,6 +56,7 @@ int sand_sim_state_io(sand_sim *s, sand_ckpt *k)
     if ((rc = SAND_CK(k, s->nc)) ||
         (rc = sand_ckpt_array(k, "contacts", (void **)&s->c, &s->capc, sizeof *s->c, s->nc)))
         return rc;
+    if (k->reading) s->gc_valid = 0;   /* the gather lists follow the contacts read */
     if (k->reading)
         for (size_t q = 0; q < s->nc; q++) {
             sim_contact *c = &s->c[q];

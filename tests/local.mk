@@ -39,6 +39,10 @@ tests_test_sim_channels_LDADD = $(TAP_LDADD)
 TESTS += tests/test-sim-channels
 tests_test_sim_cells_LDADD = $(TAP_LDADD)
 TESTS += tests/test-sim-cells
+# Threads: the same bytes for any thread count (issue 12).
+TESTS += tests/test-threads.sh
+EXTRA_DIST += tests/test-threads.sh
+AM_TESTS_ENVIRONMENT += OPENMP_CFLAGS='$(OPENMP_CFLAGS)'; export OPENMP_CFLAGS;
 # Symbol hygiene and layers of the libraries (nm, readelf, tsort).
 TESTS += tests/test-symbols.sh
 EXTRA_DIST += tests/test-symbols.sh
