@@ -296,6 +296,14 @@ typedef struct sand_wall {
     double f[3], t[3];
     double work;  /* [erg] */
     size_t n_contacts;
+    /* A driven wall (sand_sim_set_wall_mass; mass 0: kinematic): it moves
+     * along the unit vector axis only, pushed by the applied force (along
+     * axis) and the grains' reaction; travel = its displacement along axis
+     * since the first step [cm] (the applied force's work is force x travel). */
+    double mass;  /* [g] */
+    double axis[3];
+    double force; /* [dyn] */
+    double travel;
 } sand_wall;
 
 /* One contact (read-only view). j is a grain index, or a wall index when
@@ -441,6 +449,13 @@ long sand_sim_add_wall(sand_sim *sim, const double x[3], const double v[3], doub
 long sand_sim_add_plane(sand_sim *sim, const double x[3], const double n[3], const double v[3]);
 /* Change a wall's prescribed velocity (allowed at any time). */
 int sand_sim_set_wall_velocity(sand_sim *sim, size_t k, const double v[3]);
+/* Give wall k a mass [g] > 0 (before the first step): it is then
+ * integrated with the grains (the same integrator and time step), moving
+ * along the unit vector axis (normalised) only, a piston, driven by the
+ * constant applied force `force` [dyn] along axis and by the grains'
+ * reaction; its velocity keeps only its component along axis. A grain
+ * touching it has the reduced mass m M / (m + M) (time step, damping). */
+int sand_sim_set_wall_mass(sand_sim *sim, size_t k, double mass, const double axis[3], double force);
 
 /* Settings (before the first step; otherwise SAND_EINVAL). */
 /* Default channels: SAND_CH_NORMAL | SAND_CH_TANGENTIAL. */
@@ -795,15 +810,19 @@ enum {
 #define SAND_SCENE_MAX_WALLS 4
 #define SAND_SCENE_PATH_MAX 1024
 
-/* A wall: a kinematic grain (PD08 uses 100 um ones), placed against the
- * grains along a coordinate axis and moved at a prescribed speed; the
- * force on it is recorded, never integrated. radius = SAND_FLAT: a plane. */
+/* A wall: a grain (PD08 uses 100 um ones) or a plane (radius =
+ * SAND_FLAT), placed against the grains along a coordinate axis; moved
+ * at a prescribed speed (kinematic), or, with a mass, driven by a
+ * constant force along the axis against the grains' reaction. The force
+ * of the grains on it is recorded. */
 typedef struct sand_scene_wall {
     double radius; /* [cm], or SAND_FLAT */
     int axis;      /* 0, 1, 2 = x, y, z */
     int side;      /* -1: below the grains, +1: above them */
     double gap;    /* gap between its surface and the outermost grain [cm] */
     double speed;  /* prescribed speed towards the grains [cm/s] */
+    double mass;   /* [g]; > 0: driven (sand_sim_set_wall_mass), speed its initial one */
+    double force;  /* applied force towards the grains [dyn] (a driven wall) */
 } sand_scene_wall;
 
 /* A fully resolved scene: every field has its value (defaults filled). */

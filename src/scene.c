@@ -508,6 +508,26 @@ static int resolve_channels(reader *r, sand_scene *sc)
     return SAND_OK;
 }
 
+/* A wall's field, for a message: its setting in the k-th wall. */
+static const config_setting_t *wall_setting(const reader *r, int k, const char *key)
+{
+    const config_setting_t *l = config_setting_get_member(r->root, "walls");
+    const config_setting_t *w = l ? config_setting_get_elem(l, (unsigned)k) : NULL;
+    const config_setting_t *m = w ? config_setting_get_member(w, key) : NULL;
+    return m ? m : w ? w : l;
+}
+
+static int resolve_walls(reader *r, sand_scene *sc)
+{
+    for (int k = 0; k < sc->n_walls; k++) {
+        const sand_scene_wall *W = &sc->walls[k];
+        if (W->force != 0 && !(W->mass > 0))
+            return bad(r, wall_setting(r, k, "force"), NULL,
+                       "an applied force (%g dyn) needs a driven wall: set walls[%d].mass > 0 g", W->force, k);
+    }
+    return SAND_OK;
+}
+
 static int resolve_output(reader *r, sand_scene *sc)
 {
     static const char *const walls[] = {"observers", "walls"};
@@ -543,6 +563,7 @@ static int scene_from_config(reader *r, config_t *cfg, sand_scene *sc)
     if (!rc) rc = resolve_material(r, sc);
     if (!rc) rc = resolve_geometry(r, sc);
     if (!rc) rc = resolve_channels(r, sc);
+    if (!rc) rc = resolve_walls(r, sc);
     if (!rc) rc = resolve_output(r, sc);
     free(r->seen);
     r->seen = NULL;

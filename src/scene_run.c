@@ -174,6 +174,12 @@ int sand_scene_build(const sand_scene *s, sand_sim **out)
             } else
                 q = sand_sim_add_wall(sim, x, v, W->radius);
             if (q < 0) { rc = (int)-q; goto out; }
+            if (W->mass > 0) {
+                /* driven along its axis, the force towards the grains */
+                double ax[3] = {0, 0, 0};
+                ax[W->axis] = -W->side;
+                if ((rc = sand_sim_set_wall_mass(sim, (size_t)q, W->mass, ax, W->force))) goto out;
+            }
         }
     }
     if ((rc = sand_sim_set_channels(sim, sand_scene_channels(s))) || (rc = sand_scene_channel_params(s, sim)))
@@ -362,6 +368,8 @@ static int run_sample(const sand_sim *sim, const sand_event *ev, void *ctx)
             const sand_wall *w = sand_sim_wall(sim, (size_t)k);
             r->row[c++] = s->walls[k].side * w->f[s->walls[k].axis];
         }
+    for (int k = 0; k < s->n_walls; k++)
+        if (s->walls[k].mass > 0) r->row[c++] = sand_sim_wall(sim, (size_t)k)->travel;
     if (s->observers & SAND_OBS_CONTACTS) r->row[c++] = (double)sand_sim_contact_count(sim);
     if (s->observers & SAND_OBS_FILLING) r->row[c++] = run_filling(r, sim);
     if (sand_csv_row(r->fp[RUN_SERIES], r->ncol, r->row)) return -run_write_error(r, RUN_SERIES);
@@ -726,15 +734,22 @@ static int run_main(scene_run *r, sand_sim *sim, int resume)
                                                                 "F_wall3_dyn"};
     if (s->observers & SAND_OBS_WALL_FORCE)
         for (int q = 0; q < s->n_walls; q++) cols[c++] = wall_cols[q];
+    static const char *const travel_cols[SAND_SCENE_MAX_WALLS] = {"u_wall0_cm", "u_wall1_cm", "u_wall2_cm",
+                                                                  "u_wall3_cm"};
+    int driven = 0;
+    for (int q = 0; q < s->n_walls; q++)
+        if (s->walls[q].mass > 0) { cols[c++] = travel_cols[q]; driven = 1; }
     if (s->observers & SAND_OBS_CONTACTS) cols[c++] = "contacts";
     if (s->observers & SAND_OBS_FILLING) cols[c++] = "filling_factor";
     r->ncol = c;
     r->row = calloc((size_t)c, sizeof *r->row);
     if (!r->row) { rc = sand_error(SAND_ENOMEM, "out of memory"); goto out; }
-    char what[256];
+    char what[512];
     snprintf(what, sizeof what, "time series (dt %.6g s, %.6g steps per period of the %s mode, %.6g s, the fastest "
-                                "enabled; F_wall: force of the grains pushing wall k outwards)", sand_sim_dt(sim),
-             sand_sim_steps_per_period(sim), sand_mode_name(sand_sim_dt_mode(sim)), sand_sim_min_period(sim));
+                                "enabled; F_wall: force of the grains pushing wall k outwards%s)", sand_sim_dt(sim),
+             sand_sim_steps_per_period(sim), sand_mode_name(sand_sim_dt_mode(sim)), sand_sim_min_period(sim),
+             driven ? "; u_wall: a driven wall's travel towards the grains since t = 0, its applied force's work "
+                      "= force x u_wall" : "");
     if (!run_open(r, RUN_SERIES, resume)) { rc = SAND_EIO; goto out; }
     if (!resume && sand_csv_header(r->fp[RUN_SERIES], &r->info, what, c, cols)) {
         rc = run_write_error(r, RUN_SERIES);

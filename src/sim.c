@@ -138,7 +138,35 @@ int sand_sim_set_wall_velocity(sand_sim *s, size_t k, const double v[3])
 {
     if (k >= s->nw) return sand_error(SAND_EINVAL, "wall %zu does not exist (%zu walls)", k, s->nw);
     if (!v || !finite3(v)) return sand_error(SAND_EINVAL, "wall %zu: velocity must be finite", k);
-    memcpy(s->w[k].v, v, sizeof s->w[k].v);
+    sand_wall *wl = &s->w[k];
+    memcpy(wl->v, v, sizeof wl->v);
+    if (wl->mass > 0) {
+        /* a driven wall keeps only its velocity along its axis */
+        double va = v[0] * wl->axis[0] + v[1] * wl->axis[1] + v[2] * wl->axis[2];
+        for (int d = 0; d < 3; d++) wl->v[d] = va * wl->axis[d];
+    }
+    return SAND_OK;
+}
+
+int sand_sim_set_wall_mass(sand_sim *s, size_t k, double mass, const double axis[3], double force)
+{
+    int rc = not_prepared(s, "sand_sim_set_wall_mass");
+    if (rc) return rc;
+    if (k >= s->nw) return sand_error(SAND_EINVAL, "wall %zu does not exist (%zu walls)", k, s->nw);
+    if (!(mass > 0 && isfinite(mass)))
+        return sand_error(SAND_EINVAL, "wall %zu: mass must be > 0 g and finite (got %g)", k, mass);
+    if (!isfinite(force))
+        return sand_error(SAND_EINVAL, "wall %zu: the applied force must be finite (got %g dyn)", k, force);
+    double nn = axis && finite3(axis) ? sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]) : 0.0;
+    if (!(nn > 0))
+        return sand_error(SAND_EINVAL, "wall %zu: the axis must be a finite non-zero vector", k);
+    sand_wall *wl = &s->w[k];
+    wl->mass = mass;
+    wl->force = force;
+    for (int d = 0; d < 3; d++) wl->axis[d] = axis[d] / nn;
+    /* a piston: only the velocity along its axis */
+    double va = wl->v[0] * wl->axis[0] + wl->v[1] * wl->axis[1] + wl->v[2] * wl->axis[2];
+    for (int d = 0; d < 3; d++) wl->v[d] = va * wl->axis[d];
     return SAND_OK;
 }
 

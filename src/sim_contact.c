@@ -377,6 +377,16 @@ int sand_contacts_initial(sand_sim *sim)
     return contacts_scan(sim, 1);
 }
 
+/* The reduced mass of a fix's relative normal motion: a driven wall
+ * moves along its axis only, so its inverse mass counts by (n . axis)^2. */
+static double fix_mu(const sand_sim *sim, const sim_fix *f)
+{
+    if (!f->j_is_wall || !(sim->w[f->j].mass > 0)) return f->mu;
+    const sand_wall *wl = &sim->w[f->j];
+    double c = sand_dot3(f->n, wl->axis);
+    return 1.0 / (1.0 / sim->g[f->i].m + c * c / wl->mass);
+}
+
 /* Change the relative normal velocity of a pair so that the kinetic
  * energy of its relative normal motion changes by dE (momentum conserved;
  * a wall, being kinematic, takes no impulse and does work instead). */
@@ -385,7 +395,18 @@ static void pair_kick(sand_sim *sim, const sim_fix *f, double u_new)
     double u = sim_rel_normal_velocity(sim, f->i, f->j, f->j_is_wall, f->n);
     double du = u_new - u;
     sand_grain *gi = &sim->g[f->i];
-    if (f->j_is_wall) {
+    if (f->j_is_wall && sim->w[f->j].mass > 0) {
+        /* A driven wall takes the impulse along its axis (fix_mu): the
+         * energy it gains is taken from the grains' side as work. */
+        sand_wall *wl = &sim->w[f->j];
+        double c = sand_dot3(f->n, wl->axis), J = fix_mu(sim, f) * du;
+        double va = sand_dot3(wl->v, wl->axis), va_new = va + J * c / wl->mass;
+        for (int k = 0; k < 3; k++) {
+            gi->v[k] -= J / gi->m * f->n[k];
+            wl->v[k] = va_new * wl->axis[k];
+        }
+        sim->e.work_walls -= 0.5 * wl->mass * (va_new * va_new - va * va);
+    } else if (f->j_is_wall) {
         /* dv_i = -du n; the wall's reaction does work -m du (n . v_wall). */
         const double *vw = sim->w[f->j].v;
         for (int k = 0; k < 3; k++) gi->v[k] -= du * f->n[k];
@@ -415,7 +436,7 @@ int sand_fixes_apply(sand_sim *sim)
                                      f->loss[m]);
             if (rc) return rc;
         }
-        double u2 = u * u + 2.0 * dE / f->mu;
+        double u2 = u * u + 2.0 * dE / fix_mu(sim, f);
         if (u2 < 0) {
             /* The pair cannot give up that much: it stops. The remainder
              * stays visible as an error in the energy balance. */

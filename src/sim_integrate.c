@@ -27,6 +27,14 @@ static void kick(sand_sim *sim, double h)
             g->w[k] += b * g->t[k];
         }
     }
+    /* A driven wall: the applied force and the grains' push on it, along
+     * its axis (a piston), by the same rule as the grains. */
+    for (size_t w = 0; w < sim->nw; w++) {
+        sand_wall *wl = &sim->w[w];
+        if (!(wl->mass > 0)) continue;
+        double F = wl->force + wl->f[0] * wl->axis[0] + wl->f[1] * wl->axis[1] + wl->f[2] * wl->axis[2];
+        for (int k = 0; k < 3; k++) wl->v[k] += h * F / wl->mass * wl->axis[k];
+    }
 }
 
 static void drift(sand_sim *sim, double dt)
@@ -47,6 +55,7 @@ static void drift(sand_sim *sim, double dt)
     for (size_t w = 0; w < sim->nw; w++) {
         sand_wall *wl = &sim->w[w];
         for (int k = 0; k < 3; k++) wl->x[k] += dt * wl->v[k];
+        if (wl->mass > 0) wl->travel += dt * (wl->v[0] * wl->axis[0] + wl->v[1] * wl->axis[1] + wl->v[2] * wl->axis[2]);
     }
     if (sim->state & SIM_STATE_POINTERS) {
         /* Contact pointers turn with their grain (W07); walls do not turn.

@@ -63,6 +63,15 @@ static int pairs_prepare(sand_sim *s)
             /* A wall is kinematic: infinite mass and inertia, never
              * turning; the reduced mass is the grain's. */
             sand_pair_set_wall(&pc->p);
+            if (s->w[w].mass > 0) {
+                /* A driven wall moves along its axis: on it, the pair's
+                 * reduced mass m M / (m + M) sets the normal period (the
+                 * wall never turns, nor moves sideways). */
+                double m = pc->p.m1, M = s->w[w].mass;
+                pc->p.mu = m * M / (m + M);
+                pc->p.period = 2.0 * M_PI * sqrt(pc->p.mu / pc->p.k_n);
+                pc->p.v_crit = sqrt(2.0 * pc->p.E_hyst / pc->p.mu);
+            }
             pc->mu = pc->p.mu;
             if ((rc = pair_in_model(s, &pc->p, "a grain and a wall of radius"))) return rc;
             period_take(&Tmin, &mode, &pc->p, s->channels);

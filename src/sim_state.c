@@ -39,7 +39,8 @@ int sand_sim_state_io(sand_sim *s, sand_ckpt *k)
         (rc = sand_ckpt_same(k, "observers", &s->nobs, sizeof s->nobs, 1, "the observers")))
         return rc;
     size_t n = s->n, nw = s->nw;
-    /* Grains, walls, time. */
+    /* Grains, walls (a driven wall's mass, axis, force and travel with
+     * them), time. */
     if ((rc = SAND_CKN(k, s->g, n)) || (rc = SAND_CKN(k, s->id, n)) || (rc = SAND_CKN(k, s->slot, n)) ||
         (rc = SAND_CKN(k, s->w, nw)) || (rc = SAND_CK(k, s->t)) || (rc = SAND_CK(k, s->step)) ||
         (rc = SAND_CK(k, s->stopped)) || (rc = SAND_CK(k, s->counts)))

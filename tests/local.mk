@@ -26,7 +26,9 @@ TESTS += tests/test-obs-response
 check_PROGRAMS += tests/test-contact-invariants
 tests_test_contact_invariants_LDADD = $(TAP_LDADD)
 TESTS += tests/test-contact-invariants
-check_PROGRAMS += tests/test-sim-plane
+check_PROGRAMS += tests/test-sim-plane tests/test-sim-wall-drive
+tests_test_sim_wall_drive_LDADD = $(TAP_LDADD)
+TESTS += tests/test-sim-wall-drive
 tests_test_sim_plane_LDADD = $(SIM_TEST_LDADD) $(LIBCONFIG_LIBS)
 TESTS += tests/test-sim-plane
 # Growth under allocation failure: realloc wrapped at link time (GNU ld).
