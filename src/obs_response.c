@@ -144,6 +144,12 @@ static int by_distance(const void *a, const void *b)
     return (i > j) - (i < j);
 }
 
+static int by_value(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
 int sand_response_summarize(const sand_response *r, int k, sand_response_summary *s)
 {
     sand_error_clear();
@@ -152,7 +158,7 @@ int sand_response_summarize(const sand_response *r, int k, sand_response_summary
     memset(s, 0, sizeof *s);
     s->threshold = sand_response_threshold(r, k);
     s->n = r->n;
-    s->slope = s->front = s->far_mean = s->far_sd = s->end_speed = s->t_last = NAN;
+    s->slope = s->front = s->far_mean = s->far_sd = s->end_speed = s->t_last = s->far_from = s->median = NAN;
     size_t *ord = malloc((r->n ? r->n : 1) * sizeof *ord);
     if (!ord) return sand_error(SAND_ENOMEM, "out of memory (response summary)");
     for (size_t i = 0; i < r->n; i++) ord[i] = i;
@@ -195,6 +201,22 @@ int sand_response_summarize(const sand_response *r, int k, sand_response_summary
         b += c * c;
         s->far_n++;
     }
+    if (nf > 0) s->far_from = r->dist[ord[r->n - nf]];
+    /* the median speed past the skip: robust where a few responders come
+     * late (hit by the wall, or moved by a slip far from the front) */
+    double *c = ord ? malloc((r->n ? r->n : 1) * sizeof *c) : NULL;
+    if (!c) {
+        free(ord);
+        return sand_error(SAND_ENOMEM, "out of memory (response summary)");
+    }
+    size_t nc = 0;
+    for (size_t q = r->o.skip; q < r->n; q++) {
+        size_t i = ord[q];
+        if (!isnan(t[i]) && t[i] > 0) c[nc++] = r->dist[i] / t[i];
+    }
+    qsort(c, nc, sizeof *c, by_value);
+    if (nc > 0) s->median = nc % 2 ? c[nc / 2] : 0.5 * (c[nc / 2 - 1] + c[nc / 2]);
+    free(c);
     if (s->far_n > 0) {
         s->far_mean = a / (double)s->far_n;
         s->far_sd = s->far_n > 1 ? sqrt(fmax(0.0, (b - a * a / (double)s->far_n) / (double)(s->far_n - 1))) : NAN;

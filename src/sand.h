@@ -619,14 +619,18 @@ typedef struct sand_response_opts {
  * (the times carry the scatter: where they scatter, as in a porous cake,
  * the first is diluted towards 0 and the second is not; on a chain they
  * agree); then the mean and sample scatter of distance / time over the
- * responders among the farthest far_fraction of all grains, and the
- * farthest responder's distance / time. Speeds [cm/s]; NAN: undefined. */
+ * responders among the farthest far_fraction of all grains (from the
+ * distance far_from on), the median distance / time over the responders
+ * past skip, and the farthest responder's distance / time. Speeds
+ * [cm/s]; NAN: undefined. */
 typedef struct sand_response_summary {
     double threshold;        /* [cm] */
     size_t n, responded;
     double slope, front;
     double far_mean, far_sd;
     size_t far_n, far_total; /* responders among the far end, its size */
+    double far_from;         /* the far end's nearest distance [cm] */
+    double median;           /* median distance / time over the responders past skip */
     double end_speed;
     double t_last;           /* the latest response time [s] */
 } sand_response_summary;

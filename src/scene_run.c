@@ -563,24 +563,26 @@ static int run_write_response(scene_run *r, const sand_sim *sim)
     }
     static const char *const scol[] = {"threshold_cm", "threshold_delta0", "grains", "responded", "slope_cm_s",
                                        "front_cm_s", "far_mean_cm_s", "far_sd_cm_s", "far_responded", "far_grains",
-                                       "end_speed_cm_s", "t_last_s"};
+                                       "end_speed_cm_s", "t_last_s", "far_from_cm", "median_cm_s"};
     snprintf(what, sizeof what,
              "sound speed from the first-response times (response.csv), one row per threshold: slope = least "
              "squares of distance against time over the responders past the %ld nearest grains, front = the "
              "inverse slope of time against distance over the same; far = "
-             "distance / time over the responders among the farthest %g of the grains (mean, sample sd); "
-             "end = the farthest responder's distance / time",
+             "distance / time over the responders among the farthest %g of the grains by distance, from "
+             "far_from on (mean, sample sd); median = of distance / time over the responders past the skip; "
+             "end = the farthest responder's distance / time; the rows' spread is the speed's sensitivity to "
+             "the threshold",
              r->s->output.response_skip, r->s->output.response_far);
     fp = r->fp[RUN_SOUND];
-    if (sand_csv_header(fp, &r->info, what, 12, scol)) return run_write_error(r, RUN_SOUND);
+    if (sand_csv_header(fp, &r->info, what, 14, scol)) return run_write_error(r, RUN_SOUND);
     for (int k = 0; k < SAND_RESPONSE_NTHR; k++) {
         sand_response_summary q;
         int rc = sand_response_summarize(R, k, &q);
         if (rc) return rc;
-        double v[12] = {q.threshold, r->s->output.response_threshold * sand_response_factors[k], (double)q.n,
+        double v[14] = {q.threshold, r->s->output.response_threshold * sand_response_factors[k], (double)q.n,
                         (double)q.responded, q.slope, q.front, q.far_mean, q.far_sd, (double)q.far_n,
-                        (double)q.far_total, q.end_speed, q.t_last};
-        if (sand_csv_row(fp, 12, v)) return run_write_error(r, RUN_SOUND);
+                        (double)q.far_total, q.end_speed, q.t_last, q.far_from, q.median};
+        if (sand_csv_row(fp, 14, v)) return run_write_error(r, RUN_SOUND);
     }
     return SAND_OK;
 }

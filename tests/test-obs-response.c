@@ -13,7 +13,7 @@
 
 int main(void)
 {
-    tap_plan(8);
+    tap_plan(10);
     sand_material m;
     sand_material_preset("silica", &m);
     double r = 0.6e-4, gap = 10 * r, T0 = 1e-9, thr = 1e-7;
@@ -58,6 +58,9 @@ int main(void)
            "far end: %zu of %zu, mean %.9g (by hand %.9g), sd %.6g (%.6g)", q.far_n, q.far_total, q.far_mean, mean,
            q.far_sd, sd);
     tap_close(q.end_speed, (N - 1) * gap / (N * T0), 1e-12, "the farthest responder's distance / time");
+    tap_close(q.far_from, (N - 3) * gap, 1e-12, "the far end starts at the 3rd farthest grain's distance");
+    /* past the skip of 2: grains 2..9, speeds i/(i+1) gap/T0; the median of 8 */
+    tap_close(q.median, 0.5 * (5.0 / 6 + 6.0 / 7) * gap / T0, 1e-12, "median speed past the skip");
     sand_response_opts bad = o;
     bad.threshold = 0;
     sand_response *R2 = NULL;
