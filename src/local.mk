@@ -31,7 +31,8 @@ nodist_src_libsand_a_SOURCES = src/scene_builtins.c
 SAND_SCENE_FILES = scenes/pair-flat.cfg scenes/pair-equal.cfg scenes/vibration.cfg \
 	scenes/chain50.cfg scenes/ice-chain100.cfg scenes/cake-compress.cfg \
 	scenes/cake-compress-plane.cfg scenes/cake-compress-rbd.cfg \
-	scenes/cake-sound-rbd.cfg scenes/ccp-sound.cfg
+	scenes/sound-rbd-weak.cfg scenes/sound-rbd-strong.cfg \
+	scenes/sound-ccp.cfg scenes/sound-ccp-wallgrain.cfg
 EXTRA_DIST += $(SAND_SCENE_FILES) src/scene_builtin.awk
 CLEANFILES += src/scene_builtins.c
 src/scene_builtins.c: $(SAND_SCENE_FILES) src/scene_builtin.awk

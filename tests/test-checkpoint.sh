@@ -18,8 +18,10 @@ echo "1..10"
 # A cake pushed fast (contacts made, broken and slipping all the while, so
 # that slip episodes are open at every checkpoint), every output on: the
 # series, the event log with every kind, frames, the compression curve.
+# The pushing wall is driven (a mass and a force, from 3 m/s): its
+# velocity and travel are state the checkpoint must carry.
 SCENE="cake-compress"
-SET="--set time.duration=3e-6 --set walls[1].speed=300 --set output.csv_interval=1e-8 --set output.xyz_interval=2e-7
+SET="--set time.duration=3e-6 --set walls[1].speed=300 --set walls[1].mass=1e-9 --set walls[1].force=1 --set output.csv_interval=1e-8 --set output.xyz_interval=2e-7
  --set output.event_kinds=[\"made\",\"broken\",\"roll\",\"slide\",\"twist\"] --set output.checkpoint_interval=3e-7"
 # shellcheck disable=SC2086
 "$SAND" run $SCENE $SET --out "$TMP/A" --quiet >/dev/null 2>"$TMP/e"; rc=$?

@@ -17,9 +17,9 @@ check() { # check DESCRIPTION COMMAND...
     if "$@"; then ok "$d"; else not_ok "$d"; fi
 }
 
-BUILTINS="pair-flat pair-equal vibration chain50 ice-chain100 cake-compress cake-compress-plane cake-compress-rbd cake-sound-rbd ccp-sound"
+BUILTINS="pair-flat pair-equal vibration chain50 ice-chain100 cake-compress cake-compress-plane cake-compress-rbd sound-rbd-weak sound-rbd-strong sound-ccp sound-ccp-wallgrain"
 BAD="bad-syntax bad-unknown-key bad-type bad-range bad-missing-file"
-echo "1..$((4 + 10 + 5 * 3 + 2 + 2 + 5 + 9 + 2 + 3 + 1 + 1 + 2 + 6))"
+echo "1..$((4 + 12 + 2 + 5 * 3 + 2 + 2 + 5 + 9 + 2 + 3 + 1 + 1 + 2 + 6))"
 
 # --- version, help, list ------------------------------------------------
 "$SAND" --version >"$TMP/v" 2>&1
@@ -192,7 +192,7 @@ check "--set values appear in the shown scene" \
     sh -c "grep -q 'speed = 25.0;' '$TMP/mod.cfg' && grep -q 'h = 1e-8;' '$TMP/mod.cfg'"
 
 # A flat wall (a plane) in a scene file: shown as "flat", read back, run.
-"$SAND" show ccp-sound --set 'walls[0].radius=flat' >"$TMP/flat.cfg" 2>"$TMP/e"
+"$SAND" show sound-ccp-wallgrain --set 'walls[0].radius=flat' >"$TMP/flat.cfg" 2>"$TMP/e"
 "$SAND" show "$TMP/flat.cfg" >"$TMP/flat2.cfg" 2>>"$TMP/e"
 check "a wall radius \"flat\" is shown as such and reads back the same" \
     sh -c "grep -q 'radius = \"flat\";' '$TMP/flat.cfg' && cmp -s '$TMP/flat.cfg' '$TMP/flat2.cfg'"
@@ -218,11 +218,21 @@ sand_abs=$(cd "$(dirname "$SAND")" && pwd)/sand
     >/dev/null 2>"$TMP/e"; rc=$?
 check "--set name=../../../ESCAPED: exit 2, nothing written anywhere ($(head -n 1 "$TMP/e"))" \
     sh -c "test $rc -eq 2 && grep -q \"field 'name'\" '$TMP/e' && test -z \"\$(find '$TMP/cwd' -mindepth 1 ! -path '$TMP/cwd/a*')\" && test ! -e '$TMP/cwd/a/b/c/sand-out'"
-"$SAND" show ccp-sound --set geometry.nx=1000 --set geometry.ny=1000 >/dev/null 2>"$TMP/e"; rc=$?
+"$SAND" show sound-ccp --set geometry.nx=1000 --set geometry.ny=1000 >/dev/null 2>"$TMP/e"; rc=$?
 check "a --set that breaks a rule on a built-in names the --set ($(head -n 1 "$TMP/e"))" \
     sh -c "test $rc -eq 2 && grep -q '^--set geometry.nx=1000: field .geometry.nx.' '$TMP/e'"
 "$SAND" show ice-chain100 --set material.E=1e11 >"$TMP/e11.cfg" 2>"$TMP/e" && "$SAND" show "$TMP/e11.cfg" >"$TMP/e11b.cfg" 2>>"$TMP/e"
 check "--set material.E on a preset: the preset with E changed, shown and read back" \
     sh -c "grep -q 'preset = \"ice\";' '$TMP/e11.cfg' && grep -q 'E = 1e11;' '$TMP/e11.cfg' && grep -q 'gamma = 370.0;' '$TMP/e11.cfg' && cmp -s '$TMP/e11.cfg' '$TMP/e11b.cfg'"
+
+# --- a driven wall ---------------------------------------------------------
+"$SAND" show sound-ccp --set 'walls[1].force=1e-3' >/dev/null 2>"$TMP/e"; rc=$?
+check "an applied force on a wall without a mass: exit 2, one line naming walls[1].force and the mass ($(head -n 1 "$TMP/e"))" \
+    sh -c "test $rc -eq 2 && test \$(wc -l <'$TMP/e') -eq 1 && grep -q \"^--set walls\[1\].force=1e-3: field 'walls\[1\].force'.*walls\[1\].mass > 0\" '$TMP/e'"
+"$SAND" run sound-ccp --set time.duration=3e-8 --quiet --out "$TMP/ccp" 2>"$TMP/e"; rc=$?
+check "sound-ccp runs (exit $rc): the plane's travel in series.csv, a per-grain distance, time and speed in response.csv, three thresholds in soundspeed.csv" \
+    sh -c "test $rc -eq 0 && grep -v '^#' '$TMP/ccp/series.csv' | head -n 1 | grep -q 'u_wall0_cm' &&
+           grep -v '^#' '$TMP/ccp/response.csv' | head -n 1 | grep -q 'distance_cm,t_response_s,.*speed_cm_s' &&
+           test \$(grep -vc '^#' '$TMP/ccp/soundspeed.csv') -eq 4"
 
 test "$failed" -eq 0

@@ -74,10 +74,11 @@ static void test_builtins_round_trip(void)
     tap_ok(ok_parse == n, "every built-in scene parses and keeps its name (%d of %d)", ok_parse, n);
     tap_ok(ok_trip == n, "every built-in scene round-trips through sand_scene_print (%d of %d)", ok_trip, n);
     static const char *const want[] = {"pair-flat", "pair-equal", "vibration", "chain50",
-                                       "ice-chain100", "cake-compress", "cake-sound-rbd", "ccp-sound"};
+                                       "ice-chain100", "cake-compress", "sound-rbd-weak", "sound-rbd-strong",
+                                       "sound-ccp", "sound-ccp-wallgrain"};
     int found = 0;
     for (size_t k = 0; k < sizeof want / sizeof *want; k++) found += sand_scene_builtin_find(want[k]) != NULL;
-    tap_ok(found == 8, "the paper's experiments are built in by name (%d of 8)", found);
+    tap_ok(found == 10, "the paper's experiments are built in by name (%d of 10)", found);
 }
 
 /* Values as written, and the defaults for what a file leaves out. */
@@ -420,9 +421,9 @@ static void test_set_edges(void)
            "a bad material.E names the --set: %s", sand_errmsg());
     /* a rule broken by a --set on a built-in names the --set, not the built-in's line */
     const char *cells[] = {"geometry.nx=1000", "geometry.ny=1000"};
-    rc = sand_scene_open(&s, "ccp-sound", cells, 2);
+    rc = sand_scene_open(&s, "sound-ccp", cells, 2);
     tap_ok(rc == SAND_EINVAL && strncmp(sand_errmsg(), "--set geometry.nx=1000: field 'geometry.nx': expected at most 1e7", 60) == 0,
-           "a --set that breaks a rule on a built-in says --set KEY=VALUE (it said builtin:ccp-sound:4): %s",
+           "a --set that breaks a rule on a built-in says --set KEY=VALUE (it said builtin:sound-ccp:9): %s",
            sand_errmsg());
     const char *chans[] = {"channels.normal=false", "channels.roll=false", "channels.slide=false",
                            "channels.twist=false"};
@@ -430,7 +431,7 @@ static void test_set_edges(void)
     tap_ok(rc == SAND_EINVAL && strstr(sand_errmsg(), "--set channels.normal=false: field 'channels.normal': expected at least one of"),
            "all mechanical channels off by --set: %s", sand_errmsg());
     const char *nowalls[] = {"walls=()"};
-    rc = sand_scene_open(&s, "cake-sound-rbd", nowalls, 1);
+    rc = sand_scene_open(&s, "sound-rbd-weak", nowalls, 1);
     tap_ok(rc == SAND_EINVAL && strstr(sand_errmsg(), "--set walls=(): field 'walls': \"wall_force\" and"),
            "walls removed by --set under a wall observer: the --set is named: %s", sand_errmsg());
     const char *pairobs[] = {"observers=[\"wall_force\"]"};
