@@ -15,7 +15,7 @@ int val_studies_close(void);
 
 static const val_case *const groups[] = {
     val_cases_analytic, val_cases_calib, val_cases_ref, val_cases_pair, val_cases_sim, val_cases_tangential,
-    val_cases_lammps, val_cases_wp, val_cases_compress,
+    val_cases_lammps, val_cases_wp, val_cases_compress, val_cases_sound,
 };
 
 static const char *status_name(val_status s)

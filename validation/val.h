@@ -107,6 +107,7 @@ extern const val_case val_cases_tangential[];
 extern const val_case val_cases_lammps[];
 extern const val_case val_cases_calib[];
 extern const val_case val_cases_compress[];
+extern const val_case val_cases_sound[];
 extern const val_case val_studies_compress[];
 
 #endif
