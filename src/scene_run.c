@@ -174,6 +174,12 @@ int sand_scene_build(const sand_scene *s, sand_sim **out)
             } else
                 q = sand_sim_add_wall(sim, x, v, W->radius);
             if (q < 0) { rc = (int)-q; goto out; }
+            if (W->mass > 0) {
+                /* driven along its axis, the force towards the grains */
+                double ax[3] = {0, 0, 0};
+                ax[W->axis] = -W->side;
+                if ((rc = sand_sim_set_wall_mass(sim, (size_t)q, W->mass, ax, W->force))) goto out;
+            }
         }
     }
     if ((rc = sand_sim_set_channels(sim, sand_scene_channels(s))) || (rc = sand_scene_channel_params(s, sim)))
@@ -363,6 +369,8 @@ static int run_sample(const sand_sim *sim, const sand_event *ev, void *ctx)
             const sand_wall *w = sand_sim_wall(sim, (size_t)k);
             r->row[c++] = s->walls[k].side * w->f[s->walls[k].axis];
         }
+    for (int k = 0; k < s->n_walls; k++)
+        if (s->walls[k].mass > 0) r->row[c++] = sand_sim_wall(sim, (size_t)k)->travel;
     if (s->observers & SAND_OBS_CONTACTS) r->row[c++] = (double)sand_sim_contact_count(sim);
     if (s->observers & SAND_OBS_FILLING) r->row[c++] = run_filling(r, sim);
     if (sand_csv_row(r->fp[RUN_SERIES], r->ncol, r->row)) return -run_write_error(r, RUN_SERIES);
@@ -556,24 +564,26 @@ static int run_write_response(scene_run *r, const sand_sim *sim)
     }
     static const char *const scol[] = {"threshold_cm", "threshold_delta0", "grains", "responded", "slope_cm_s",
                                        "front_cm_s", "far_mean_cm_s", "far_sd_cm_s", "far_responded", "far_grains",
-                                       "end_speed_cm_s", "t_last_s"};
+                                       "end_speed_cm_s", "t_last_s", "far_from_cm", "median_cm_s"};
     snprintf(what, sizeof what,
              "sound speed from the first-response times (response.csv), one row per threshold: slope = least "
              "squares of distance against time over the responders past the %ld nearest grains, front = the "
              "inverse slope of time against distance over the same; far = "
-             "distance / time over the responders among the farthest %g of the grains (mean, sample sd); "
-             "end = the farthest responder's distance / time",
+             "distance / time over the responders among the farthest %g of the grains by distance, from "
+             "far_from on (mean, sample sd); median = of distance / time over the responders past the skip; "
+             "end = the farthest responder's distance / time; the rows' spread is the speed's sensitivity to "
+             "the threshold",
              r->s->output.response_skip, r->s->output.response_far);
     fp = r->fp[RUN_SOUND];
-    if (sand_csv_header(fp, &r->info, what, 12, scol)) return run_write_error(r, RUN_SOUND);
+    if (sand_csv_header(fp, &r->info, what, 14, scol)) return run_write_error(r, RUN_SOUND);
     for (int k = 0; k < SAND_RESPONSE_NTHR; k++) {
         sand_response_summary q;
         int rc = sand_response_summarize(R, k, &q);
         if (rc) return rc;
-        double v[12] = {q.threshold, r->s->output.response_threshold * sand_response_factors[k], (double)q.n,
+        double v[14] = {q.threshold, r->s->output.response_threshold * sand_response_factors[k], (double)q.n,
                         (double)q.responded, q.slope, q.front, q.far_mean, q.far_sd, (double)q.far_n,
-                        (double)q.far_total, q.end_speed, q.t_last};
-        if (sand_csv_row(fp, 12, v)) return run_write_error(r, RUN_SOUND);
+                        (double)q.far_total, q.end_speed, q.t_last, q.far_from, q.median};
+        if (sand_csv_row(fp, 14, v)) return run_write_error(r, RUN_SOUND);
     }
     return SAND_OK;
 }
@@ -727,15 +737,22 @@ static int run_main(scene_run *r, sand_sim *sim, int resume)
                                                                 "F_wall3_dyn"};
     if (s->observers & SAND_OBS_WALL_FORCE)
         for (int q = 0; q < s->n_walls; q++) cols[c++] = wall_cols[q];
+    static const char *const travel_cols[SAND_SCENE_MAX_WALLS] = {"u_wall0_cm", "u_wall1_cm", "u_wall2_cm",
+                                                                  "u_wall3_cm"};
+    int driven = 0;
+    for (int q = 0; q < s->n_walls; q++)
+        if (s->walls[q].mass > 0) { cols[c++] = travel_cols[q]; driven = 1; }
     if (s->observers & SAND_OBS_CONTACTS) cols[c++] = "contacts";
     if (s->observers & SAND_OBS_FILLING) cols[c++] = "filling_factor";
     r->ncol = c;
     r->row = calloc((size_t)c, sizeof *r->row);
     if (!r->row) { rc = sand_error(SAND_ENOMEM, "out of memory"); goto out; }
-    char what[256];
+    char what[512];
     snprintf(what, sizeof what, "time series (dt %.6g s, %.6g steps per period of the %s mode, %.6g s, the fastest "
-                                "enabled; F_wall: force of the grains pushing wall k outwards)", sand_sim_dt(sim),
-             sand_sim_steps_per_period(sim), sand_mode_name(sand_sim_dt_mode(sim)), sand_sim_min_period(sim));
+                                "enabled; F_wall: force of the grains pushing wall k outwards%s)", sand_sim_dt(sim),
+             sand_sim_steps_per_period(sim), sand_mode_name(sand_sim_dt_mode(sim)), sand_sim_min_period(sim),
+             driven ? "; u_wall: a driven wall's travel towards the grains since t = 0, its applied force's work "
+                      "= force x u_wall" : "");
     if (!run_open(r, RUN_SERIES, resume)) { rc = SAND_EIO; goto out; }
     if (!resume && sand_csv_header(r->fp[RUN_SERIES], &r->info, what, c, cols)) {
         rc = run_write_error(r, RUN_SERIES);
