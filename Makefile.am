@@ -1,5 +1,6 @@
 # Non-recursive build: each directory keeps its part in local.mk.
 ACLOCAL_AMFLAGS = -I m4
+pkgconfigdir = $(libdir)/pkgconfig
 ARFLAGS = cr
 AM_CPPFLAGS = -I$(top_srcdir)/src -I$(top_srcdir)/reference -I$(top_srcdir)/tests
 AM_CFLAGS = -std=c11 $(WARN_CFLAGS) $(SAND_CFLAGS_SAN) $(GSL_CFLAGS) $(LIBCONFIG_CFLAGS)
@@ -12,11 +13,12 @@ TEST_EXTENSIONS = .sh .py
 SH_LOG_COMPILER = $(SHELL)
 PY_LOG_COMPILER = $(PYTHON)
 AM_TESTS_ENVIRONMENT = top_srcdir='$(top_srcdir)' top_builddir='$(top_builddir)' PYTHON='$(PYTHON)' \
-	NM='$(NM)' READELF='$(READELF)'; export top_srcdir top_builddir PYTHON NM READELF;
+	NM='$(NM)' READELF='$(READELF)' AR='$(AR)'; export top_srcdir top_builddir PYTHON NM READELF AR;
 
 bin_PROGRAMS =
 noinst_LIBRARIES =
-lib_LIBRARIES =
+lib_LTLIBRARIES =
+pkgconfig_DATA =
 include_HEADERS =
 noinst_HEADERS =
 check_PROGRAMS =

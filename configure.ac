@@ -12,7 +12,12 @@ AC_PROG_CC
 AC_USE_SYSTEM_EXTENSIONS
 AM_PROG_AR
 AC_PROG_AWK
-AC_PROG_RANLIB
+# Shared and static libsand and libsandref (libtool).
+LT_PREREQ([2.4])
+LT_INIT
+# libtool -version-info CURRENT:REVISION:AGE of both libraries: bump it
+# when sand.h or sandref.h changes (a removed or changed symbol resets AGE).
+AC_SUBST([SAND_LT_VERSION], [0:0:0])
 
 AC_SEARCH_LIBS([sqrt], [m])
 
@@ -86,5 +91,5 @@ AC_SUBST([SAND_CFLAGS_SAN])
 WARN_CFLAGS="-Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes"
 AC_SUBST([WARN_CFLAGS])
 
-AC_CONFIG_FILES([Makefile])
+AC_CONFIG_FILES([Makefile src/sand.pc reference/sandref.pc])
 AC_OUTPUT

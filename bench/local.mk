@@ -10,8 +10,8 @@ bench: all $(BENCH)
 EXTRA_PROGRAMS += bench/lammps-data bench/bench-sand
 noinst_HEADERS += bench/bench_scene.h
 EXTRA_DIST += bench/aggregate.lmp bench/aggregate.sh
-bench_lammps_data_LDADD = src/libsand.a $(GSL_LIBS) -lm
-bench_bench_sand_LDADD = src/libsand.a $(GSL_LIBS) $(LIBCONFIG_LIBS) -lm
+bench_lammps_data_LDADD = src/libsand.la $(GSL_LIBS) -lm
+bench_bench_sand_LDADD = src/libsand.la $(GSL_LIBS) $(LIBCONFIG_LIBS) -lm
 BENCH_SH += bench/aggregate.sh
 CLEANFILES += bench/lammps-data$(EXEEXT) bench/bench-sand$(EXEEXT)
 bench: bench/lammps-data$(EXEEXT) bench/bench-sand$(EXEEXT)

@@ -1,9 +1,15 @@
 # reference/: the CVODE two-body reference solver (issue 3).
-noinst_LIBRARIES += reference/libsandref.a
-reference_libsandref_a_SOURCES = reference/sandref.h reference/internal.h reference/curve.h \
+# Installed beside libsand, with its header and sandref.pc.
+lib_LTLIBRARIES += reference/libsandref.la
+include_HEADERS += reference/sandref.h
+pkgconfig_DATA += reference/sandref.pc
+EXTRA_DIST += reference/sandref.pc.in
+reference_libsandref_la_SOURCES = reference/internal.h reference/curve.h \
 	reference/curve.c reference/ode.h reference/ode.c reference/sandref.c \
 	reference/collide.c reference/vcrit.c reference/vibrate.c
-SANDREF_LIBS = reference/libsandref.a src/libsand.a $(SUNDIALS_LIBS) $(GSL_LIBS) -lm
+reference_libsandref_la_LIBADD = src/libsand.la $(SUNDIALS_LIBS) $(GSL_LIBS) -lm
+reference_libsandref_la_LDFLAGS = -version-info $(SAND_LT_VERSION) -no-undefined
+SANDREF_LIBS = reference/libsandref.la src/libsand.la $(SUNDIALS_LIBS) $(GSL_LIBS) -lm
 
 bin_PROGRAMS += sand-ref
 sand_ref_SOURCES = reference/main.c

@@ -1,4 +1,7 @@
-lib_LIBRARIES += src/libsand.a
+# libsand, shared and static (libtool); sand.pc says how to build against it.
+lib_LTLIBRARIES += src/libsand.la
+pkgconfig_DATA += src/sand.pc
+EXTRA_DIST += src/sand.pc.in
 include_HEADERS += src/sand.h
 
 # Foundation: materials, the JKR law, asperities.
@@ -22,9 +25,11 @@ SAND_SCENE_SRC = src/scene_fields.c src/scene_text.c src/scene.c src/scene_set.c
 	src/scene_print.c src/scene_doc.c src/scene_internal.h src/scene_run.c \
 	src/output.c src/output_internal.h src/outset.c src/xyz.c
 
-src_libsand_a_SOURCES = $(SAND_UTIL_SRC) $(SAND_FOUNDATION_SRC) $(SAND_SIM_SRC) $(SAND_OBS_SRC) \
+src_libsand_la_SOURCES = $(SAND_UTIL_SRC) $(SAND_FOUNDATION_SRC) $(SAND_SIM_SRC) $(SAND_OBS_SRC) \
 	$(SAND_BUILD_SRC) $(SAND_SCENE_SRC)
-nodist_src_libsand_a_SOURCES = src/scene_builtins.c
+nodist_src_libsand_la_SOURCES = src/scene_builtins.c
+src_libsand_la_LIBADD = $(LIBCONFIG_LIBS) $(GSL_LIBS) -lm
+src_libsand_la_LDFLAGS = -version-info $(SAND_LT_VERSION) -no-undefined
 
 # The built-in scenes are the scene files, compiled in: scenes/NAME.cfg
 # is the built-in NAME (in this order in `sand list`).
@@ -42,7 +47,7 @@ src/scene_builtins.c: $(SAND_SCENE_FILES) src/scene_builtin.awk
 # The sand command (main.c) is added by the scenes part.
 bin_PROGRAMS += src/sand
 src_sand_SOURCES = src/main.c
-src_sand_LDADD = src/libsand.a $(LIBCONFIG_LIBS) $(GSL_LIBS) -lm
+src_sand_LDADD = src/libsand.la
 # The reference of scene fields: `sand fields` writes it (test-cli.sh
 # checks it is current).
 EXTRA_DIST += doc/scene-fields.md

@@ -1,6 +1,9 @@
 # TAP unit tests: one test-*.c per src/ module.
 noinst_HEADERS += tests/tap.h tests/turn.h tests/must.h
-TAP_LDADD = src/libsand.a $(GSL_LIBS) -lm
+TAP_LDADD = src/libsand.la $(GSL_LIBS) -lm
+# Tests of internals (SAND_INTERNAL, hidden: the shared library does not
+# export them) and of link-time wrapping link libsand statically.
+TAP_STATIC = $(AM_LDFLAGS) -static
 
 check_PROGRAMS += tests/test-material tests/test-jkr tests/test-plastic tests/test-errors
 tests_test_errors_LDADD = $(TAP_LDADD)
@@ -10,7 +13,7 @@ tests_test_plastic_LDADD = $(TAP_LDADD)
 TESTS += tests/test-material tests/test-jkr tests/test-plastic tests/test-errors
 
 # Simulation tests (sim part) go below this line.
-SIM_TEST_LDADD = reference/libsandref.a $(TAP_LDADD) $(SUNDIALS_LIBS)
+SIM_TEST_LDADD = reference/libsandref.la $(TAP_LDADD) $(SUNDIALS_LIBS)
 check_PROGRAMS += tests/test-sim-pair tests/test-sim-chain tests/test-contact \
 	tests/test-sim-energy tests/test-sim-dt tests/test-sim-order tests/test-sim-impact
 tests_test_sim_dt_LDADD = $(TAP_LDADD)
@@ -32,10 +35,11 @@ TESTS += tests/test-sim-plane
 # Growth under allocation failure: realloc wrapped at link time (GNU ld).
 check_PROGRAMS += tests/test-sim-grow
 tests_test_sim_grow_LDADD = $(TAP_LDADD)
-tests_test_sim_grow_LDFLAGS = $(AM_LDFLAGS) -Wl,--wrap=realloc
+tests_test_sim_grow_LDFLAGS = $(TAP_STATIC) -Wl,--wrap=realloc
 TESTS += tests/test-sim-grow
 check_PROGRAMS += tests/test-sim-cells tests/test-sim-channels
 tests_test_sim_channels_LDADD = $(TAP_LDADD)
+tests_test_sim_channels_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-sim-channels
 tests_test_sim_cells_LDADD = $(TAP_LDADD)
 TESTS += tests/test-sim-cells
@@ -48,6 +52,7 @@ TESTS += tests/test-sim-pair tests/test-sim-chain tests/test-contact \
 # Builder tests go below this line.
 check_PROGRAMS += tests/test-build
 tests_test_build_LDADD = $(TAP_LDADD)
+tests_test_build_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-build
 
 # Scene and output tests go below this line.
@@ -69,6 +74,7 @@ EXTRA_DIST += tests/fuzz/README tests/fuzz/fuzz-common.h tests/fuzz/fuzz-scene.c
 check_PROGRAMS += tests/test-scene tests/test-scene-fields tests/test-output
 tests_test_scene_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
 tests_test_scene_fields_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
+tests_test_scene_fields_LDFLAGS = $(TAP_STATIC)
 tests_test_output_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
 TESTS += tests/test-scene tests/test-scene-fields tests/test-output tests/test-cli.sh
 EXTRA_DIST += tests/test-cli.sh

@@ -72,7 +72,9 @@ expect_err "UTF-8 text is kept" "utf8.csv:2: field 'material': unknown material 
 printf '%s\n0.6,1.2,0.1\000,flat,silica,x\n' "$hdr" > "$dir/nul.csv"
 "$c" --data "$dir/nul.csv" >/dev/null 2>"$dir/err"; rc=$?
 expect_err "a NUL byte" "nul.csv:2: column 12: a NUL byte"
-head -c 4096 "$c" > "$dir/elf.csv"
+# An ELF file: the program itself (libtool's, behind its wrapper script).
+elf="$(dirname "$c")/.libs/$(basename "$c")"; [ -f "$elf" ] || elf=$c
+head -c 4096 "$elf" > "$dir/elf.csv"
 "$c" --data "$dir/elf.csv" >/dev/null 2>"$dir/err"; rc=$?
 expect_err "an executable as data" "elf.csv:1: column [0-9]*: a NUL byte (not a text file?)"
 "$c" --data "$dir" >/dev/null 2>"$dir/err"; rc=$?

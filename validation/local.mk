@@ -24,11 +24,11 @@ validation_sand_validate_SOURCES = validation/sand-validate.c \
 	validation/cases_wp.c validation/cases_compress.c \
 	validation/val_compress.h validation/val_compress.c validation/studies_compress.c
 validation_sand_validate_CPPFLAGS = $(AM_CPPFLAGS) $(VAL_DATA_DEFS)
-validation_sand_validate_LDADD = validation/libval.a reference/libsandref.a \
-	src/libsand.a $(SUNDIALS_LIBS) $(GSL_LIBS) $(LIBCONFIG_LIBS) -lm
+validation_sand_validate_LDADD = validation/libval.a reference/libsandref.la \
+	src/libsand.la $(SUNDIALS_LIBS) $(GSL_LIBS) $(LIBCONFIG_LIBS) -lm
 validation_sand_calibrate_SOURCES = validation/sand-calibrate.c
 validation_sand_calibrate_CPPFLAGS = $(AM_CPPFLAGS) $(VAL_DATA_DEFS)
-validation_sand_calibrate_LDADD = validation/libval.a src/libsand.a \
+validation_sand_calibrate_LDADD = validation/libval.a src/libsand.la \
 	$(GSL_LIBS) -lm
 
 # make validate: every case; fails when one fails (findings do not fail).
@@ -62,20 +62,39 @@ EXTRA_DIST += tests/test-val-quick.sh
 check_PROGRAMS += tests/test-val-calibrate
 tests_test_val_calibrate_SOURCES = tests/test-val-calibrate.c
 tests_test_val_calibrate_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/validation
-tests_test_val_calibrate_LDADD = validation/libval.a src/libsand.a $(GSL_LIBS) -lm
+tests_test_val_calibrate_LDADD = validation/libval.a src/libsand.la $(GSL_LIBS) -lm
 TESTS += tests/test-val-calibrate tests/test-val-calibrate-cli.sh
 EXTRA_DIST += tests/test-val-calibrate-cli.sh
 
 # Installed, the tools read the installed measurements: run them from an
-# empty directory with no SAND_DATADIR (distcheck runs this).
+# empty directory with no SAND_DATADIR (distcheck runs this). Under a
+# DESTDIR the installed libraries are found through LD_LIBRARY_PATH.
+INSTALLED_LIBPATH = LD_LIBRARY_PATH="$(DESTDIR)$(libdir)$${LD_LIBRARY_PATH:+:$$LD_LIBRARY_PATH}"
 installcheck-local:
 	@d=$$(mktemp -d) && cd "$$d" && \
-	env -u SAND_DATADIR "$(DESTDIR)$(bindir)/sand-calibrate" > calib.txt && \
+	env -u SAND_DATADIR $(INSTALLED_LIBPATH) "$(DESTDIR)$(bindir)/sand-calibrate" > calib.txt && \
 	grep -q 'measurements from $(DESTDIR)$(pkgdatadir)/poppe2000.csv' calib.txt && \
-	env -u SAND_DATADIR "$(DESTDIR)$(bindir)/sand-validate" --quick --out res > validate.tap; \
+	env -u SAND_DATADIR $(INSTALLED_LIBPATH) "$(DESTDIR)$(bindir)/sand-validate" --quick --out res > validate.tap; \
 	rc=$$?; test $$rc -eq 0 || cat calib.txt validate.tap 2>/dev/null | grep -v '^ok'; \
 	cd / && rm -rf "$$d"; \
 	test $$rc -eq 0 && echo "installcheck: sand-calibrate and sand-validate read $(pkgdatadir)"
+	@$(MAKE) $(AM_MAKEFLAGS) installcheck-use
+
+# A user's program against the installed libraries, through sand.pc and
+# sandref.pc only (the prefix moved by DESTDIR, if any).
+EXTRA_DIST += tests/installed-use.c
+.PHONY: installcheck-use
+installcheck-use:
+	@d=$$(mktemp -d) && \
+	PKG_CONFIG_PATH='$(DESTDIR)$(libdir)/pkgconfig' && export PKG_CONFIG_PATH && \
+	pc="$(PKG_CONFIG) --define-variable=prefix=$(DESTDIR)$(prefix)" && \
+	$(CC) -o "$$d/use-sand" $(srcdir)/tests/installed-use.c $$($$pc --cflags --libs sand) -lm && \
+	$(CC) -DUSE_SANDREF -o "$$d/use-sandref" $(srcdir)/tests/installed-use.c \
+	  $$($$pc --cflags --libs sandref) -lm && \
+	$(INSTALLED_LIBPATH) "$$d/use-sand" > "$$d/sand.tap" && \
+	$(INSTALLED_LIBPATH) "$$d/use-sandref" > "$$d/sandref.tap"; \
+	rc=$$?; cat "$$d"/*.tap 2>/dev/null | grep -v '^ok'; rm -rf "$$d"; \
+	test $$rc -eq 0 && echo "installcheck: a program built with pkg-config --cflags --libs sand (sandref) runs against $(libdir)"
 
 # sand beside LAMMPS for the tangential channels (issue 9): run by make
 # validate (cases_lammps.c) when lmp is found, or by hand.
