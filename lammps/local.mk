@@ -9,7 +9,7 @@ bin_PROGRAMS += lammps/sand-lammps
 lammps_sand_lammps_SOURCES = $(SAND_LAMMPS_SRC)
 lammps_sand_lammps_CPPFLAGS = $(LAMMPS_CPPFLAGS) -I$(top_srcdir)/src
 lammps_sand_lammps_CXXFLAGS = -std=c++17 -Wall -Wextra $(SAND_CFLAGS_SAN)
-lammps_sand_lammps_LDADD = src/libsand.a $(LAMMPS_LIBS) $(LIBCONFIG_LIBS) $(GSL_LIBS) -lm
+lammps_sand_lammps_LDADD = src/libsand.la $(LAMMPS_LIBS) $(LIBCONFIG_LIBS) $(GSL_LIBS) -lm
 # make validate runs the lammps-sand-* cases with it (validation/cases_lammps_sand.c)
 VAL_RUN_ENV += SAND_LAMMPS_BIN='$(abs_top_builddir)/lammps/sand-lammps$(EXEEXT)'
 endif

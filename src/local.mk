@@ -55,5 +55,5 @@ EXTRA_DIST += doc/scene-fields.md
 
 # The contact law alone, for other engines (issue 16: lammps/): the
 # engine's contact life on one pair at a time.
-src_libsand_a_SOURCES += src/contact_api.c
-src_libsand_a_SOURCES += src/export_lammps.c
+src_libsand_la_SOURCES += src/contact_api.c
+src_libsand_la_SOURCES += src/export_lammps.c
