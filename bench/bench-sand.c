@@ -2,10 +2,14 @@
 /* bench-sand.c — the benchmark aggregate in sand: every channel on, the
  * time step of the scene (period / 50), STEPS steps after the scene is
  * prepared; prints the wall time per grain-step of the stepping loop (as
- * LAMMPS's "Loop time", which also excludes the setup).
+ * LAMMPS's "Loop time", which also excludes the setup), and the peak
+ * resident memory of the process (the build included).
  *
- *   bench-sand N SEED STEPS    prints key=value lines. */
+ *   bench-sand N SEED STEPS [KIND [THREADS]]    prints key=value lines
+ *   (KIND: pca (default) or sc, bench_scene.h; THREADS: sand_sim_set_threads,
+ *   default 0: OMP_NUM_THREADS). */
 #include <stdio.h>
+#include <sys/resource.h>
 #include <time.h>
 
 #include "bench_scene.h"
@@ -20,13 +24,14 @@ static double now(void)
 
 int main(int argc, char **argv)
 {
-    if (argc != 4) {
-        fprintf(stderr, "usage: bench-sand N SEED STEPS\n");
+    if (argc < 4 || argc > 6) {
+        fprintf(stderr, "usage: bench-sand N SEED STEPS [KIND [THREADS]]\n");
         return 2;
     }
     bench_scene sc;
-    unsigned long long steps;
-    if (bench_scene_parse(argv[1], argv[2], &sc) || bench_parse_size(argv[3], "STEPS", &steps))
+    unsigned long long steps, threads = 0;
+    if (bench_scene_parse(argv[1], argv[2], argc > 4 ? argv[4] : NULL, &sc) ||
+        bench_parse_size(argv[3], "STEPS", &steps) || (argc > 5 && bench_parse_size(argv[5], "THREADS", &threads)))
         return 2;
     if (bench_scene_build(&sc)) {
         fprintf(stderr, "bench-sand: %s\n", sand_errmsg());
@@ -46,6 +51,8 @@ int main(int argc, char **argv)
     if (!rc)
         rc = sand_sim_set_dt(s, sc.dt);
     if (!rc)
+        rc = sand_sim_set_threads(s, (int)threads);
+    if (!rc)
         rc = sand_sim_prepare(s);
     sand_energy e0;
     if (!rc)
@@ -62,11 +69,13 @@ int main(int argc, char **argv)
     }
     sand_energy e;
     sand_sim_energy(s, &e);
-    printf("n=%zu\nsteps=%llu\ndt=%.6g\ncontacts=%zu\nwall_s=%.6f\nns_per_grain_step=%.3f\n"
-           "energy_rel_drift=%.3g\n",
-           sc.grains.n, steps, sand_sim_dt(s), sand_sim_contact_count(s), wall,
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    printf("kind=%s\nn=%zu\nsteps=%llu\nthreads=%llu\ndt=%.6g\ncontacts=%zu\nwall_s=%.6f\nns_per_grain_step=%.3f\n"
+           "energy_rel_drift=%.3g\npeak_rss_kb=%ld\n",
+           sc.kind, sc.grains.n, steps, threads, sand_sim_dt(s), sand_sim_contact_count(s), wall,
            1e9 * wall / ((double)steps * (double)sc.grains.n),
-           e.scale > 0 ? (e.total - e0.total) / e.scale : 0.0);
+           e.scale > 0 ? (e.total - e0.total) / e.scale : 0.0, ru.ru_maxrss);
     sand_sim_free(s);
     bench_scene_free(&sc);
     return 0;

@@ -3,8 +3,9 @@
  * data file (atom_style sphere, cgs units), with the same small random
  * velocities bench-sand gives it, so both codes run the same scene.
  *
- *   lammps-data N SEED FILE    prints the pair constants the input script
- *                              needs as key=value lines on stdout. */
+ *   lammps-data N SEED FILE [KIND]    prints the pair constants the input
+ *                              script needs as key=value lines on stdout
+ *                              (KIND: pca or sc, bench_scene.h). */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,12 +16,12 @@
 
 int main(int argc, char **argv)
 {
-    if (argc != 4) {
-        fprintf(stderr, "usage: lammps-data N SEED FILE\n");
+    if (argc != 4 && argc != 5) {
+        fprintf(stderr, "usage: lammps-data N SEED FILE [KIND]\n");
         return 2;
     }
     bench_scene sc;
-    if (bench_scene_parse(argv[1], argv[2], &sc))
+    if (bench_scene_parse(argv[1], argv[2], argc > 4 ? argv[4] : NULL, &sc))
         return 2;
     if (bench_scene_build(&sc)) {
         fprintf(stderr, "lammps-data: %s\n", sand_errmsg());
@@ -49,7 +50,7 @@ int main(int argc, char **argv)
         lo[k] -= 20 * sc.r; /* room for the grains to move in a short run */
         hi[k] += 20 * sc.r;
     }
-    fprintf(f, "sand ballistic aggregate: %zu grains of %g cm %s, seed %llu (cgs)\n\n",
+    fprintf(f, "sand %s aggregate: %zu grains of %g cm %s, seed %llu (cgs)\n\n", sc.kind,
             g->n, sc.r, sc.mat.name, (unsigned long long)sc.seed);
     fprintf(f, "%zu atoms\n1 atom types\n\n", g->n);
     fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n",

@@ -353,6 +353,34 @@ def fig_compression_studies(res, data_dir, outdir):
     fig.tight_layout()
     return png(fig, outdir, "compression_studies")
 
+def fig_bench(path, outdir):
+    """ns per grain-step against N from make bench (results/bench.csv): sand
+    on 1 and 2 threads, LAMMPS on 1 and 2 ranks, per aggregate."""
+    rows = read(path)
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    for system, mark in [("pca", "o"), ("sc", "s")]:
+        for th, ls in [("1", "-"), ("2", "--")]:
+            r = sorted((row for row in rows if row["system"] == system and row["threads"] == th),
+                       key=lambda row: num(row["grains"]))
+            if not r:
+                continue
+            n = [num(row["grains"]) for row in r]
+            ax.plot(n, [num(row["sand_ns_per_grain_step"]) for row in r], ls, marker=mark, color="C0",
+                    label="sand %s, %s thread%s" % (system, th, "s" if th != "1" else ""))
+            lm = [(a, num(row["lammps_ns_per_grain_step"])) for a, row in zip(n, r)
+                  if row["lammps_ns_per_grain_step"]]
+            if lm:
+                ax.plot([a for a, _ in lm], [b for _, b in lm], ls, marker=mark, color="C3", mfc="none",
+                        label="LAMMPS %s, %s rank%s" % (system, th, "s" if th != "1" else ""))
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("grains N")
+    ax.set_ylabel("wall time per grain-step [ns]")
+    ax.set_title("make bench, %s, %s cores" % (rows[0]["date"], rows[0]["nproc"]) if rows else "make bench")
+    ax.legend(fontsize=7)
+    return png(fig, outdir, "bench") + table(rows, list(rows[0].keys()) if rows else [])
+
+
 def table(rows, cols, cls=None):
     out = ["<table><tr>%s</tr>" % "".join("<th>%s</th>" % html.escape(c) for c in cols)]
     for r in rows:
@@ -384,6 +412,10 @@ def main():
             parts.append("<h2>%s</h2>\n%s" % (html.escape(title), fn()))
         except (OSError, KeyError, ValueError, IndexError) as e:
             parts.append("<h2>%s</h2><p class='fail'>missing: %s</p>" % (html.escape(title), html.escape(str(e))))
+    bench = os.path.join(res, "bench.csv")
+    if os.path.exists(bench):   # make bench, when it has been run
+        parts.append("<h2>Speed: ns per grain-step against N, sand beside LAMMPS (make bench)</h2>\n%s" %
+                     fig_bench(bench, outdir))
     val = read(os.path.join(res, "validation.csv"))
     st = lambda r: {"pass": "pass", "fail": "fail", "disagrees-with-paper": "finding"}.get(r["status"], "")
     n = {k: sum(1 for r in val if r["status"] == k) for k in ["pass", "fail", "disagrees-with-paper", "skipped"]}

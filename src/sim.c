@@ -37,7 +37,7 @@ void sand_sim_free(sand_sim *s)
     free(s->nb_start); free(s->nb_j); free(s->nb_c);
     free(s->wnb_start); free(s->wnb_i); free(s->wnb_c);
     free(s->x_built); free(s->xw_built);
-    free(s->cell_head); free(s->cell_next); free(s->cell_of);
+    free(s->cell_head); free(s->cell_next); free(s->cell_of); free(s->big);
     free(s->fix); free(s->ev); free(s->obs);
     free(s);
 }

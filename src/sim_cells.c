@@ -1,7 +1,11 @@
-/* sim_cells.c — neighbour search: a cell list over the grains' bounding box
- * builds a Verlet neighbour list (pairs within r_i + r_j + skin), rebuilt
- * only when some grain or wall has moved more than skin/2 since. Walls are
- * huge: each keeps its own list of nearby grains, found by a direct scan. */
+/* sim_cells.c — neighbour search: cells as wide as the grains' cutoff,
+ * kept in a hash table of the occupied ones (memory and work O(n) however
+ * large and empty the box), build a Verlet neighbour list (pairs within
+ * r_i + r_j + skin), rebuilt only when some grain or wall has moved more
+ * than skin/2 since. The few grains much larger than the rest (a 100 um
+ * wall grain beside 0.6 um ones) would make every cell as wide as them:
+ * they are left out of the cells and tested against every grain. Walls
+ * are huge: each keeps its own list of nearby grains, by a direct scan. */
 #include "config.h"
 #include <float.h>
 #include <math.h>
@@ -31,17 +35,32 @@ static inline uint64_t spread3(uint64_t x)
     return x;
 }
 
-/* The cell of point x >= lo in the grid of cells of width h from lo (the
- * last cell along each axis takes the box's far edge, and any point whose
- * distance from lo overflows: converted only below nx, so any finite
- * position is safe). */
-static inline void cell_of_point(const double x[3], const double lo[3], double h,
-                                 const size_t nx[3], size_t c3[3])
+/* The cells: a cube of width h, numbered from lo along each axis up to
+ * CELL_MAX (a point farther away shares the last cell: correct, only
+ * slower, beyond 2^21 cells, 2.7 m for 0.6 um grains; and any finite
+ * position is safe: the quotient is converted only below CELL_MAX). A
+ * cell's key is its Morton code, which also orders the grains. */
+#define CELL_MAX ((uint64_t)0x1fffff)
+static inline uint64_t cell_coord(double x, double lo, double h)
 {
-    for (int k = 0; k < 3; k++) {
-        double u = (x[k] - lo[k]) / h;
-        c3[k] = u < (double)nx[k] ? (size_t)u : nx[k] - 1;
-    }
+    double u = (x - lo) / h;
+    return u < (double)CELL_MAX ? (uint64_t)u : CELL_MAX;
+}
+
+static inline uint64_t cell_key(const uint64_t c3[3])
+{
+    return spread3(c3[0]) | spread3(c3[1]) << 1 | spread3(c3[2]) << 2;
+}
+
+static inline void cell_of_point(const double x[3], const double lo[3], double h, uint64_t c3[3])
+{
+    for (int k = 0; k < 3; k++) c3[k] = cell_coord(x[k], lo[k], h);
+}
+
+/* The bucket of a cell in a table of 2^bits (Fibonacci hashing). */
+static inline size_t cell_bucket(uint64_t key, int bits)
+{
+    return (size_t)((key * 0x9e3779b97f4a7c15ULL) >> (64 - bits));
 }
 
 /* (key, index) pairs, sorted by key then index: a deterministic order. */
@@ -57,7 +76,7 @@ static int key_cmp(const void *a, const void *b)
  * force loop walks memory almost in sequence (25-30 % at 20,000 grains).
  * Only internal arrays move: the user's indices stay (sim->id, slot), and
  * contacts keep their orientation. Called before the lists are built. */
-static int grains_reorder(sand_sim *sim, const double lo[3], double h, const size_t nx[3])
+static int grains_reorder(sand_sim *sim, const double lo[3], double h)
 {
     size_t n = sim->n, nc = sim->nc;
     size_t need = n > nc ? n : nc;
@@ -75,9 +94,9 @@ static int grains_reorder(sand_sim *sim, const double lo[3], double h, const siz
     uint64_t *key = sim->sort_key;
     int sorted = 1;
     for (size_t i = 0; i < n; i++) {
-        size_t c3[3];
-        cell_of_point(sim->g[i].x, lo, h, nx, c3);
-        key[2 * i] = spread3(c3[0]) | spread3(c3[1]) << 1 | spread3(c3[2]) << 2;
+        uint64_t c3[3];
+        cell_of_point(sim->g[i].x, lo, h, c3);
+        key[2 * i] = cell_key(c3);
         key[2 * i + 1] = i;
         if (i > 0 && key[2 * i] < key[2 * i - 2]) sorted = 0;
     }
@@ -187,70 +206,98 @@ int sand_cells_build(sand_sim *sim)
                               "a grain position is not finite at step %llu (t = %g s): %s or lower the impact speed",
                               (unsigned long long)sim->step, sim->t, sand_step_advice(sim, fix, sizeof fix));
         }
-    /* Cells at least as wide as the largest cutoff, at most 2n + 64 of
-     * them however large the box (counted in doubles: an extent that
-     * overflows counts as DBL_MAX). */
-    double h = 2.0 * rmax + sim->skin, ext[3];
-    for (int k = 0; k < 3; k++) ext[k] = fmin(hi[k] - lo[k], DBL_MAX);
-    for (;;) {
-        double cells = 1.0;
-        for (int k = 0; k < 3; k++) cells *= floor(ext[k] / h) + 1.0;
-        if (cells <= 2.0 * (double)n + 64.0) break;
-        h *= 1.26;
+    /* The grains too big for the cells: of the largest radii, those more
+     * than twice the smallest, as long as they are at most BIG_MAX grains
+     * (each is tested against every grain: BIG_MAX n tests at most). The
+     * cells are as wide as the largest cutoff of the others. */
+    enum { BIG_MAX = 64 };
+    size_t count[SAND_MAX_TYPES] = {0};
+    double rmin = INFINITY;
+    for (size_t i = 0; i < n; i++) count[sim->g[i].type]++;
+    for (int t = 0; t < sim->ntypes; t++)
+        if (count[t]) rmin = fmin(rmin, sim->type_r[t]);
+    double r_cells = rmax;   /* the largest radius in the cells */
+    for (size_t nbig = 0;;) {
+        int tmax = -1;       /* the largest radius still in the cells */
+        for (int t = 0; t < sim->ntypes; t++)
+            if (count[t] && sim->type_r[t] <= r_cells && (tmax < 0 || sim->type_r[t] > sim->type_r[tmax])) tmax = t;
+        if (tmax < 0 || !(sim->type_r[tmax] > 2.0 * rmin) || nbig + count[tmax] > BIG_MAX) break;
+        nbig += count[tmax];
+        double next = 0;     /* the next radius below */
+        for (int t = 0; t < sim->ntypes; t++)
+            if (count[t] && sim->type_r[t] < sim->type_r[tmax]) next = fmax(next, sim->type_r[t]);
+        r_cells = next;
     }
-    size_t nx[3];
-    for (int k = 0; k < 3; k++) nx[k] = (size_t)floor(ext[k] / h) + 1;
-    if ((rc = grains_reorder(sim, lo, h, nx))) return rc;
-    size_t ncell = nx[0] * nx[1] * nx[2];
+    double h = 2.0 * r_cells + sim->skin;
+    if ((rc = grains_reorder(sim, lo, h))) return rc;
+    /* The occupied cells in a table of at least 2n buckets. */
+    int bits = 6;
+    while (bits < 62 && ((size_t)1 << bits) < 2 * n) bits++;
+    size_t ncell = (size_t)1 << bits;
+    sim->ncell = ncell;
     if ((rc = sand_grow((void **)&sim->cell_head, &sim->ncell_cap, ncell, sizeof(size_t)))) return rc;
     if ((rc = sand_grow((void **)&sim->cell_next, &sim->cell_next_cap, n + 1, sizeof(size_t)))) return rc;
-    if ((rc = sand_grow((void **)&sim->cell_of, &sim->cell_of_cap, n + 1, sizeof(size_t)))) return rc;
-    size_t *cell_of = sim->cell_of;
+    if ((rc = sand_grow((void **)&sim->cell_of, &sim->cell_of_cap, n + 1, sizeof(uint64_t)))) return rc;
+    if ((rc = sand_grow((void **)&sim->big, &sim->big_cap, BIG_MAX + 1, sizeof(size_t)))) return rc;
+    uint64_t *cell_of = sim->cell_of;
     const size_t NONE = (size_t)-1;
     for (size_t c = 0; c < ncell; c++) sim->cell_head[c] = NONE;
+    sim->nbig = 0;
+    for (size_t i = 0; i < n; i++)
+        if (sim->g[i].r > r_cells) sim->big[sim->nbig++] = i;   /* in index order */
     for (size_t i = n; i-- > 0;) {
-        size_t c3[3];
-        cell_of_point(sim->g[i].x, lo, h, nx, c3);
-        size_t c = (c3[2] * nx[1] + c3[1]) * nx[0] + c3[0];
-        cell_of[i] = c;
+        if (sim->g[i].r > r_cells) continue;
+        uint64_t c3[3];
+        cell_of_point(sim->g[i].x, lo, h, c3);
+        cell_of[i] = cell_key(c3);
+        size_t c = cell_bucket(cell_of[i], bits);
         sim->cell_next[i] = sim->cell_head[c];
         sim->cell_head[c] = i;
     }
-    /* Pairs j > i within r_i + r_j + skin, grouped by i. */
+    /* Pairs j > i within r_i + r_j + skin, grouped by i: from the cells
+     * around i (a grain in the cells), then the big grains; a big grain
+     * tests every grain after it. */
     size_t m = 0;
+    uint64_t tests = 0;
+#define PAIR_TEST(J)                                                                                     \
+    do {                                                                                                 \
+        const sand_grain *gj = &sim->g[J];                                                               \
+        double d0 = gj->x[0] - gi->x[0], d1 = gj->x[1] - gi->x[1], d2 = gj->x[2] - gi->x[2];             \
+        double cut = gi->r + gj->r + sim->skin, d2s = d0 * d0 + d1 * d1 + d2 * d2;                       \
+        tests++;                                                                                         \
+        if (d2s > cut * cut) break;                                                                      \
+        if (!sim->prepared && (rc = initial_overlap(sim, i, J, 0, gi->r + gj->r - sqrt(d2s)))) return rc; \
+        if ((rc = list_grow(&sim->nb_j, &sim->nb_c, &sim->nb_cap, m + 1))) return rc;                    \
+        sim->nb_j[m] = J;                                                                                \
+        sim->nb_c[m] = -1;                                                                               \
+        m++;                                                                                             \
+    } while (0)
     for (size_t i = 0; i < n; i++) {
         sim->nb_start[i] = m;
         const sand_grain *gi = &sim->g[i];
-        size_t c = cell_of[i];
-        long cx = (long)(c % nx[0]), cy = (long)((c / nx[0]) % nx[1]), cz = (long)(c / (nx[0] * nx[1]));
-        for (long dz = -1; dz <= 1; dz++) {
-            long z = cz + dz;
-            if (z < 0 || z >= (long)nx[2]) continue;
-            for (long dy = -1; dy <= 1; dy++) {
-                long y = cy + dy;
-                if (y < 0 || y >= (long)nx[1]) continue;
-                for (long dx = -1; dx <= 1; dx++) {
-                    long x = cx + dx;
-                    if (x < 0 || x >= (long)nx[0]) continue;
-                    size_t cc = ((size_t)z * nx[1] + (size_t)y) * nx[0] + (size_t)x;
-                    for (size_t j = sim->cell_head[cc]; j != NONE; j = sim->cell_next[j]) {
-                        if (j <= i) continue;
-                        const sand_grain *gj = &sim->g[j];
-                        double d0 = gj->x[0] - gi->x[0], d1 = gj->x[1] - gi->x[1],
-                               d2 = gj->x[2] - gi->x[2];
-                        double cut = gi->r + gj->r + sim->skin, d2s = d0 * d0 + d1 * d1 + d2 * d2;
-                        if (d2s > cut * cut) continue;
-                        if (!sim->prepared && (rc = initial_overlap(sim, i, j, 0, gi->r + gj->r - sqrt(d2s))))
-                            return rc;
-                        if ((rc = list_grow(&sim->nb_j, &sim->nb_c, &sim->nb_cap, m + 1))) return rc;
-                        sim->nb_j[m] = j;
-                        sim->nb_c[m] = -1;
-                        m++;
+        if (gi->r > r_cells) {
+            for (size_t j = i + 1; j < n; j++) PAIR_TEST(j);
+            continue;
+        }
+        uint64_t c0[3];
+        cell_of_point(gi->x, lo, h, c0);
+        for (int dz = -1; dz <= 1; dz++)
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dx = -1; dx <= 1; dx++) {
+                    uint64_t c3[3] = {c0[0] + (uint64_t)(int64_t)dx, c0[1] + (uint64_t)(int64_t)dy,
+                                      c0[2] + (uint64_t)(int64_t)dz};
+                    if (c3[0] > CELL_MAX || c3[1] > CELL_MAX || c3[2] > CELL_MAX) continue; /* off the grid */
+                    uint64_t key = cell_key(c3);
+                    for (size_t j = sim->cell_head[cell_bucket(key, bits)]; j != NONE; j = sim->cell_next[j]) {
+                        if (j <= i || cell_of[j] != key) continue;   /* another cell in the bucket */
+                        PAIR_TEST(j);
                     }
                 }
-            }
-        }
+        for (size_t b = 0; b < sim->nbig; b++)
+            if (sim->big[b] > i) PAIR_TEST(sim->big[b]);
     }
+#undef PAIR_TEST
+    sim->cell_tests = tests;
     sim->nb_start[n] = m;
     sim->nb_n = m;
     /* Wall lists: grains within r_i + R_wall + skin (a plane: whose

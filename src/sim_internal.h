@@ -180,9 +180,13 @@ struct sand_sim {
     size_t sort_cap;
     double (*xw_built)[3];
     double skin;
-    /* cells scratch */
-    size_t *cell_head, *cell_next, *cell_of;
-    size_t ncell_cap, cell_next_cap, cell_of_cap;
+    /* cells scratch: a hash table of the occupied cells (sim_cells.c) */
+    size_t *cell_head, *cell_next;
+    uint64_t *cell_of;      /* [n] each grain's cell (its Morton key) */
+    size_t *big;            /* the few grains too big for the cells, searched apart */
+    size_t ncell_cap, cell_next_cap, cell_of_cap, big_cap, nbig;
+    size_t ncell;           /* buckets of the last build */
+    uint64_t cell_tests;    /* pair distances tested by the last build */
     /* energy bookkeeping */
     sand_energy e;       /* dissipated, works accumulated; rest computed */
     double E0;           /* total at the start */

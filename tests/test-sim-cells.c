@@ -2,8 +2,10 @@
  * position (grains at +-1e300 cm, and at +-DBL_MAX, where the box's
  * extent overflows; issue 13: UBSan caught the cell index converted from
  * 1.6e304), never more than 2n + 64 cells however large the box or the
- * largest grain, and the contacts it finds are those of a direct search
- * over all pairs. */
+ * largest grain, its work O(n) there too (issue 12: a block of grains
+ * beside a 100 um grain, or in a box of a metre, tests a few dozen pairs
+ * per grain, not all n), and the contacts it finds are those of a direct
+ * search over all pairs. */
 #include "config.h"
 #include <float.h>
 #include <math.h>
@@ -86,5 +88,39 @@ int main(void)
     tap_ok(s->ncell_cap <= 2 * (2 * n + 64), "... and the grid stays small (%zu cells allocated for %zu grains)",
            s->ncell_cap, n);
     sand_sim_free(s);
+
+    /* A block of 12^3 touching grains (the densest cells: about one grain
+     * each, 27 cells around each grain) beside a 100 um grain, then in a
+     * box of a metre (two grains 50 cm away). A direct search tests
+     * n^2/2 = 864 pairs per grain; the cells, at most 27 cells of about one
+     * grain and the big grains: 64 per grain is the bound. */
+    for (int box = 0; box < 2; box++) {
+        s = MUST_PTR(sand_sim_alloc(&silica));
+        MUST(sand_sim_set_channels(s, SAND_CH_NORMAL));
+        for (int i = 0; i < 12; i++)
+            for (int j = 0; j < 12; j++)
+                for (int k = 0; k < 12; k++) {
+                    double x[3] = {d * i, d * j, d * k};
+                    MUST_INDEX(sand_sim_add_grain(s, x, NULL, NULL, r));
+                }
+        if (box) {
+            double xa[3] = {-50.0, 0, 0}, xz[3] = {50.0, 50.0, 50.0};
+            MUST_INDEX(sand_sim_add_grain(s, xa, NULL, NULL, r));
+            MUST_INDEX(sand_sim_add_grain(s, xz, NULL, NULL, r));
+        } else {
+            double xg[3] = {-R - r + 0.5 * p.delta0, 0, 0};
+            MUST_INDEX(sand_sim_add_grain(s, xg, NULL, NULL, R));
+        }
+        rc = sand_sim_prepare(s);
+        n = sand_sim_grain_count(s);
+        size_t nc = sand_sim_contact_count(s);
+        want = 3 * 12 * 12 * 11 + (box ? 0 : 1);
+        tap_ok(rc == 0 && nc == want, "%s: every contact found (%zu of %zu; rc %d)",
+               box ? "a block in a box of a metre" : "a block beside a 100 um grain", nc, want, rc);
+        tap_ok(s->cell_tests <= 64 * (uint64_t)n && s->ncell <= 4 * n + 64,
+               "... the search tests %.1f pairs per grain (a direct search: %.0f) in %zu buckets for %zu grains",
+               (double)s->cell_tests / (double)n, 0.5 * (double)(n - 1), s->ncell, n);
+        sand_sim_free(s);
+    }
     return tap_done();
 }

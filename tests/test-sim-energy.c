@@ -225,8 +225,11 @@ int main(void)
            sand_errmsg());
     sand_sim_free(s);
 
-    /* 17-18: speed, every channel on, ~1000 grains. */
+    /* 17-18: speed, every channel on, ~1000 grains, one thread (the CPU
+     * time of threads waiting at a barrier on a busy machine is no cost of
+     * the engine's). */
     s = aggregate_sim(1000, SAND_CH_ALL & ~SAND_CH_ASPERITY, 0.1 * p.v_crit, 0);
+    MUST(sand_sim_set_threads(s, 1));
     MUST(sand_sim_prepare(s));
     size_t nc0 = sand_sim_contact_count(s);
     clock_t c0 = clock();
