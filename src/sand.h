@@ -526,7 +526,9 @@ int sand_sim_set_allow_coarse(sand_sim *sim, int allow);
  * sand_sim_run. */
 int sand_sim_set_energy_check(sand_sim *sim, double tol, uint64_t check_every);
 /* Threads of the force and integration loops (OpenMP; 0, the default:
- * OMP_NUM_THREADS, else every core; a build without OpenMP runs one).
+ * OMP_NUM_THREADS, else one: threads on a machine busy with other work
+ * wait for each other at every loop's end; a build without OpenMP runs
+ * one).
  * The results are bit for bit the same for any count: each contact is
  * evaluated on its own and every sum is taken in the contacts' order. */
 int sand_sim_set_threads(sand_sim *sim, int threads);

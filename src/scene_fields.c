@@ -250,7 +250,7 @@ const scene_field sand_scene_fields[] = {
     /* The results are bit for bit the same for any count (sim_internal.h). */
     {.path = "time.threads", .type = SF_LONG, AT(long, time.threads), .lo = 0, .hi = 1024,
      .flags = SF_ZERO_UNSET, .def = 0, .sdef = "OMP_NUM_THREADS",
-     .doc = "threads of the force and integration loops (results are the same for any count)"},
+     .doc = "threads of the force and integration loops, 0: OMP_NUM_THREADS, else 1 (results are the same for any count)"},
 
     {.path = "observers", .type = SF_MASK, AT(unsigned, observers), .names = &sand_scene_observers,
      .def = SAND_OBS_ENERGIES, .doc = "what series.csv records besides the time"},

@@ -24,6 +24,7 @@ sand_sim *sand_sim_alloc(const sand_material *m)
     s->steps_per_period = SAND_STEPS_PER_PERIOD_DEFAULT;
     s->energy_tol = 0.1;
     s->check_every = 1000;
+    sand_sim_set_threads(s, 0);
     return s;
 }
 
@@ -267,6 +268,11 @@ int sand_sim_set_threads(sand_sim *s, int threads)
 {
     if (threads < 0) return sand_error(SAND_EINVAL, "threads must be >= 0 (0: OMP_NUM_THREADS; got %d)", threads);
     s->threads = threads;
+    s->nthreads = 1;
+#ifdef _OPENMP
+    const char *env = getenv("OMP_NUM_THREADS");
+    s->nthreads = threads > 0 ? threads : env && *env ? omp_get_max_threads() : 1;
+#endif
     return SAND_OK;
 }
 

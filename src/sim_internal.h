@@ -161,7 +161,8 @@ struct sand_sim {
     size_t *gc_start, *gc_k, *wc_k;
     size_t gc_start_cap, gc_k_cap, wc_k_cap, nwc;
     int gc_valid;
-    int threads;         /* threads of the force and integration loops (0: OpenMP's default) */
+    int threads;         /* threads asked for (sand_sim_set_threads; 0: OMP_NUM_THREADS, else 1) ... */
+    int nthreads;        /* ... and used */
     /* neighbour list: CSR over grains, j > i; contact index or -1 */
     size_t *nb_start;    /* [n + 1] */
     size_t *nb_j;
@@ -202,7 +203,11 @@ struct sand_sim {
 };
 
 /* The threads of the engine's loops over grains and contacts (OpenMP):
- * sand_sim_set_threads, else OMP_NUM_THREADS, else every core. Each
+ * sand_sim_set_threads, else OMP_NUM_THREADS, else one (sim->nthreads,
+ * resolved by sim.c: threads on a machine busy with other work wait for
+ * each other at every loop's end, and ran 5 to 17 times slower than one
+ * on the shared 2-core machine of issue 12, so more than one is asked
+ * for). Each
  * iteration writes only its own grain or contact, and every sum over
  * grains or contacts is taken afterwards in their order, so that the
  * results are bit for bit those of one thread. Loops shorter than
@@ -210,10 +215,7 @@ struct sand_sim {
 #define SIM_PARALLEL_MIN 512
 #ifdef _OPENMP
 #include <omp.h>
-static inline int sim_threads(const sand_sim *sim)
-{
-    return sim->threads > 0 ? sim->threads : omp_get_max_threads();
-}
+static inline int sim_threads(const sand_sim *sim) { return sim->nthreads; }
 #define SIM_PRAGMA(x) _Pragma(#x)
 #define SIM_PARALLEL_FOR(sim, count) \
     SIM_PRAGMA(omp parallel for schedule(static) num_threads(sim_threads(sim)) if ((count) >= SIM_PARALLEL_MIN))
