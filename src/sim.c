@@ -24,6 +24,7 @@ sand_sim *sand_sim_alloc(const sand_material *m)
     s->steps_per_period = SAND_STEPS_PER_PERIOD_DEFAULT;
     s->energy_tol = 0.1;
     s->check_every = 1000;
+    sand_sim_set_threads(s, 0);
     return s;
 }
 
@@ -37,7 +38,7 @@ void sand_sim_free(sand_sim *s)
     free(s->nb_start); free(s->nb_j); free(s->nb_c);
     free(s->wnb_start); free(s->wnb_i); free(s->wnb_c);
     free(s->x_built); free(s->xw_built);
-    free(s->cell_head); free(s->cell_next); free(s->cell_of);
+    free(s->cell_head); free(s->cell_next); free(s->cell_of); free(s->big);
     free(s->fix); free(s->ev); free(s->obs);
     free(s);
 }
@@ -295,6 +296,11 @@ int sand_sim_set_threads(sand_sim *s, int threads)
 {
     if (threads < 0) return sand_error(SAND_EINVAL, "threads must be >= 0 (0: OMP_NUM_THREADS; got %d)", threads);
     s->threads = threads;
+    s->nthreads = 1;
+#ifdef _OPENMP
+    const char *env = getenv("OMP_NUM_THREADS");
+    s->nthreads = threads > 0 ? threads : env && *env ? omp_get_max_threads() : 1;
+#endif
     return SAND_OK;
 }
 
