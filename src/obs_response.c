@@ -19,6 +19,7 @@ struct sand_response {
     size_t *wait;      /* grains still below the largest threshold */
     size_t nwait;
     double t_prev;
+    double t_attach;   /* times count from here */
 };
 
 static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -34,12 +35,13 @@ static int response_step(const sand_sim *sim, const sand_event *ev, void *ctx)
     for (size_t q = 0; q < r->nwait;) {
         size_t i = r->wait[q];
         const double *x = sand_sim_grain(sim, i)->x;
-        double d[3] = {x[0] - r->x0[i][0], x[1] - r->x0[i][1], x[2] - r->x0[i][2]};
+        const double *b = r->o.baseline ? sand_sim_grain(r->o.baseline, i)->x : r->x0[i];
+        double d[3] = {x[0] - b[0], x[1] - b[1], x[2] - b[2]};
         double u = sqrt(dot3(d, d)), up = r->u_prev[i];
         for (int k = 0; k < SAND_RESPONSE_NTHR; k++) {
             double thr = r->o.threshold * sand_response_factors[k];
             if (isnan(r->t[k][i]) && u > thr)
-                r->t[k][i] = u > up ? t - h * (u - thr) / (u - up) : t;
+                r->t[k][i] = (u > up ? t - h * (u - thr) / (u - up) : t) - r->t_attach;
         }
         r->u_prev[i] = u;
         if (!isnan(r->t[SAND_RESPONSE_NTHR - 1][i])) r->wait[q] = r->wait[--r->nwait];
@@ -60,6 +62,8 @@ int sand_response_attach(sand_sim *sim, const sand_response_opts *o, sand_respon
     if (!(nn > 0 && isfinite(nn)))
         return sand_error(SAND_EINVAL, "response: the plane's normal must be a finite non-zero vector");
     size_t n = sand_sim_grain_count(sim);
+    if (o->baseline && (sand_sim_grain_count(o->baseline) != n || sand_sim_time(o->baseline) != sand_sim_time(sim)))
+        return sand_error(SAND_EINVAL, "response: the baseline must be a twin: the same %zu grains at the same time", n);
     sand_response *r = calloc(1, sizeof *r);
     if (!r) return sand_error(SAND_ENOMEM, "out of memory (response)");
     r->o = *o;
@@ -86,7 +90,7 @@ int sand_response_attach(sand_sim *sim, const sand_response_opts *o, sand_respon
         r->wait[i] = i;
     }
     r->nwait = n;
-    r->t_prev = sand_sim_time(sim);
+    r->t_prev = r->t_attach = sand_sim_time(sim);
     int rc = sand_sim_add_sampler(sim, 0.0, response_step, r);
     if (rc) {
         sand_response_free(r);
@@ -112,10 +116,12 @@ void sand_response_free(sand_response *r)
 int sand_response_state_io(sand_response *r, sand_ckpt *k)
 {
     int rc;
+    const sand_sim *baseline = r->o.baseline;   /* a pointer: the caller's, not state */
+    if (baseline) return sand_error(SAND_EINVAL, "checkpoint: a response observer with a baseline twin is not saved");
     if ((rc = sand_ckpt_same(k, "response grains", &r->n, sizeof r->n, 1, "the response observer's grains")) ||
         (rc = SAND_CK(k, r->o)) || (rc = SAND_CKN(k, r->x0, r->n)) || (rc = SAND_CKN(k, r->dist, r->n)) ||
         (rc = SAND_CKN(k, r->u_prev, r->n)) || (rc = SAND_CK(k, r->nwait)) || (rc = SAND_CKN(k, r->wait, r->n)) ||
-        (rc = SAND_CK(k, r->t_prev)))
+        (rc = SAND_CK(k, r->t_prev)) || (rc = SAND_CK(k, r->t_attach)))
         return rc;
     for (int q = 0; q < SAND_RESPONSE_NTHR; q++)
         if ((rc = SAND_CKN(k, r->t[q], r->n))) return rc;

@@ -456,6 +456,9 @@ int sand_sim_set_wall_velocity(sand_sim *sim, size_t k, const double v[3]);
  * reaction; its velocity keeps only its component along axis. A grain
  * touching it has the reduced mass m M / (m + M) (time step, damping). */
 int sand_sim_set_wall_mass(sand_sim *sim, size_t k, double mass, const double axis[3], double force);
+/* Change a driven wall's applied force [dyn] (allowed at any time: a
+ * force switched on after the grains have settled). */
+int sand_sim_set_wall_force(sand_sim *sim, size_t k, double force);
 
 /* Settings (before the first step; otherwise SAND_EINVAL). */
 /* Default channels: SAND_CH_NORMAL | SAND_CH_TANGENTIAL. */
@@ -611,6 +614,12 @@ typedef struct sand_response_opts {
     size_t skip;          /* nearest grains left out of the slope (the launch) */
     double far_fraction;  /* the far end: this fraction of the grains, farthest first */
     int stop_when_all;    /* stop the run once every grain responded at every threshold */
+    /* NULL: displacement from the grain's position at attach. Else a twin
+     * of the simulation (the same grains, unpushed), stepped before it at
+     * every step by the caller: displacement from the twin's grain now,
+     * so that a cake that moves by itself (a compressed cake relaxing)
+     * responds only to the push. Not saved in a checkpoint. */
+    const sand_sim *baseline;
 } sand_response_opts;
 
 /* The summary at one threshold, over the responders past the `skip`
@@ -644,7 +653,7 @@ size_t sand_response_count(const sand_response *r);
 double sand_response_threshold(const sand_response *r, int k);   /* [cm], k < NTHR */
 double sand_response_distance(const sand_response *r, size_t grain);
 const double *sand_response_x0(const sand_response *r, size_t grain);
-double sand_response_time(const sand_response *r, int k, size_t grain); /* NAN: none */
+double sand_response_time(const sand_response *r, int k, size_t grain); /* since attach [s]; NAN: none */
 int sand_response_summarize(const sand_response *r, int k, sand_response_summary *s);
 
 /* Compression of a cake between two walls (obs_compress.c; PD08 sect.

@@ -170,6 +170,16 @@ int sand_sim_set_wall_mass(sand_sim *s, size_t k, double mass, const double axis
     return SAND_OK;
 }
 
+int sand_sim_set_wall_force(sand_sim *s, size_t k, double force)
+{
+    if (k >= s->nw) return sand_error(SAND_EINVAL, "wall %zu does not exist (%zu walls)", k, s->nw);
+    if (!(s->w[k].mass > 0)) return sand_error(SAND_EINVAL, "wall %zu is kinematic: only a driven wall takes a force", k);
+    if (!isfinite(force))
+        return sand_error(SAND_EINVAL, "wall %zu: the applied force must be finite (got %g dyn)", k, force);
+    s->w[k].force = force;
+    return SAND_OK;
+}
+
 int sand_sim_set_channels(sand_sim *s, unsigned ch)
 {
     int rc = not_prepared(s, "sand_sim_set_channels");

@@ -13,7 +13,7 @@
 
 int main(void)
 {
-    tap_plan(10);
+    tap_plan(11);
     sand_material m;
     sand_material_preset("silica", &m);
     double r = 0.6e-4, gap = 10 * r, T0 = 1e-9, thr = 1e-7;
@@ -66,6 +66,32 @@ int main(void)
     sand_response *R2 = NULL;
     tap_ok(sand_response_attach(s, &bad, &R2) == SAND_EINVAL && R2 == NULL && strstr(sand_errmsg(), "threshold"),
            "a zero threshold is refused: %s", sand_errmsg());
+    /* A baseline twin: the same grains at half the speeds, stepped first.
+     * Displacement from the twin is half the displacement: the crossings
+     * come at twice the times. */
+    sand_sim *sa = sand_sim_alloc(&m), *sb = sand_sim_alloc(&m);
+    if (!sa || !sb || sand_sim_set_channels(sa, SAND_CH_NORMAL) || sand_sim_set_channels(sb, SAND_CH_NORMAL))
+        tap_bail("set-up: %s", sand_errmsg());
+    for (int i = 0; i < N; i++) {
+        double x[3] = {0, 0, i * gap + r}, v[3] = {thr / ((i + 1) * T0), 0, 0}, vb[3] = {0.5 * v[0], 0, 0};
+        if (sand_sim_add_grain(sa, x, v, NULL, r) < 0 || sand_sim_add_grain(sb, x, vb, NULL, r) < 0)
+            tap_bail("set-up: %s", sand_errmsg());
+    }
+    if (sand_sim_set_dt(sa, 0.37 * T0) || sand_sim_set_dt(sb, 0.37 * T0) || sand_sim_prepare(sa) || sand_sim_prepare(sb))
+        tap_bail("prepare: %s", sand_errmsg());
+    sand_response_opts ob = o;
+    ob.baseline = sb;
+    ob.stop_when_all = 0;
+    sand_response *Rb;
+    if (sand_response_attach(sa, &ob, &Rb)) tap_bail("attach: %s", sand_errmsg());
+    while (sand_sim_time(sa) < 2.5 * N * T0)
+        if (sand_sim_step(sb) || sand_sim_step(sa)) tap_bail("step: %s", sand_errmsg());
+    worst = 0;
+    for (int i = 0; i < N; i++) worst = fmax(worst, fabs(sand_response_time(Rb, 1, (size_t)i) / (2 * (i + 1) * T0) - 1));
+    tap_ok(worst < 1e-12, "from a baseline twin at half the speed: crossings at twice the times, to %.2g", worst);
+    sand_sim_free(sa);
+    sand_sim_free(sb);
+    sand_response_free(Rb);
     sand_sim_free(s);
     sand_response_free(R);
     return tap_done();

@@ -10,7 +10,7 @@
 #include "val.h"
 
 /* The long studies (--studies): not part of the validation. */
-static const val_case *const study_groups[] = {val_studies_compress};
+static const val_case *const study_groups[] = {val_studies_compress, val_studies_sound};
 int val_studies_close(void);
 
 static const val_case *const groups[] = {

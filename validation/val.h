@@ -109,5 +109,6 @@ extern const val_case val_cases_calib[];
 extern const val_case val_cases_compress[];
 extern const val_case val_cases_sound[];
 extern const val_case val_studies_compress[];
+extern const val_case val_studies_sound[];
 
 #endif
