@@ -353,6 +353,135 @@ def fig_compression_studies(res, data_dir, outdir):
     fig.tight_layout()
     return png(fig, outdir, "compression_studies")
 
+def _val_rows(res):
+    try:
+        return {r["id"]: r for r in read(os.path.join(res, "validation.csv"))}
+    except OSError:
+        return {}
+
+
+def _sound_lines(ax, res, data_dir, with_lab=True, chain=True):
+    """PD08 fig. soundspeed's lines: the chain's normal-force speed (eq. 29,
+    dashed), the rolling-spring chain (eq. 33, solid: PD08's k = 6 pi gamma;
+    dotted: W07's k_r, sand's spring) and the laboratory's band (Teiser 2007)."""
+    import re
+    v = _val_rows(res)
+    if chain and "cs-chain-inf-analytic" in v:
+        ax.axhline(num(v["cs-chain-inf-analytic"]["analytic"]), color="k", ls="--", lw=1,
+                   label="chain, normal force (PD08 eq. 29): %.4g m/s" % num(v["cs-chain-inf-analytic"]["analytic"]))
+    if "cs-roll50-analytic" in v:
+        c = num(v["cs-roll50-analytic"]["analytic"])
+        ax.axhline(c, color="k", ls="-", lw=1, label="rolling, k = 6 pi gamma (PD08 eq. 33): %.3g m/s" % c)
+    m = re.search(r"([0-9.]+) m/s with W07's", v.get("cs-rbd-weak-roll", {}).get("note", ""))
+    if m:
+        ax.axhline(float(m.group(1)), color="k", ls=":", lw=1, label="rolling, W07's k_r (sand's spring): %s m/s" % m.group(1))
+    if with_lab:
+        lab = sandio.read_csv(os.path.join(data_dir, "soundspeed_lab.csv"))
+        c, e = lab["c_s_m_s"][0], lab["sigma_m_s"][0]
+        ax.axhspan(c - e, c + e, facecolor="none", edgecolor="0.4", hatch="///", lw=0.5,
+                   label="laboratory RBD cake (Teiser 2007): %g +- %g m/s" % (c, e))
+
+
+def fig_soundspeed(res, data_dir, outdir):
+    """PD08 fig. "soundspeed": each grain's distance / first-response time
+    against its distance from the pushing wall, (a) the RBD cake pushed by
+    5e-3 and 0.5 dyn (all seeds), (b) the CCP block (planes, wall grains);
+    the far-end means (the farthest 20 %) as bars."""
+    v = _val_rows(res)
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4.8), sharey=True)
+    for ax, sets, title in [
+            (axs[0], [("sound-rbd-weak", "5e-3 dyn", "s", "C0", "cs-rbd-weak"),
+                      ("sound-rbd-strong", "0.5 dyn", "^", "C3", "cs-rbd-strong")], "(a) RBD cake, ~290 grains, phi ~0.16"),
+            (axs[1], [("sound-ccp", "planes", "s", "C2", "cs-ccp"),
+                      ("sound-ccp-wallgrain", "100 um wall grains", "o", "C4", "cs-ccp-wallgrain")],
+             "(b) CCP block, 512 grains, 5e-3 dyn")]:
+        for scene, lab, mk, col, row in sets:
+            t = sandio.read_csv(os.path.join(res, "sound_%s.csv" % scene))
+            d, c = t["distance_cm"] * 1e4, t["speed_cm_s"] / 100
+            ok = np.isfinite(c) & (c > 0)
+            nseed = len(set(t["seed"]))
+            ax.plot(d[ok], c[ok], mk, ms=2.5, alpha=0.35, color=col,
+                    label="%s (%d grains%s)" % (lab, ok.sum(), ", %d cakes" % nseed if nseed > 1 else ""))
+            if row in v:
+                far = num(v[row]["simulated"])
+                dmax = np.nanmax(d)
+                ax.plot([0.8 * dmax, dmax], [far, far], "-", color=col, lw=3,
+                        label="far-end mean %.3g m/s" % far)
+        _sound_lines(ax, res, data_dir, with_lab=ax is axs[0])
+        ax.set_yscale("log")
+        ax.set_ylim(0.1, 3000)
+        ax.set_xlabel("distance from the pushing wall [um]")
+        ax.set_title(title, fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=6.5, loc="lower right")
+    axs[0].set_ylabel("distance / first-response time [m/s]")
+    fig.tight_layout()
+    return png(fig, outdir, "soundspeed")
+
+
+def fig_sound_force(res, data_dir, outdir):
+    """make studies: c_s(F), the far-end mean over 5 cakes (+- sd) against
+    the push force, at the fixed and the F-scaled threshold, two heights."""
+    t = sandio.read_csv(os.path.join(res, "studies", "soundspeed_force.csv"))
+    var = np.array(t["variant"])
+    fig, ax = plt.subplots(figsize=(6.5, 4.6))
+    for v, lab, col in [("fixed-h1", "threshold 0.05 delta0, 12 um cake", "C0"),
+                        ("scaled-h1", "threshold 0.05 delta0 x F / 5e-3 dyn, 12 um", "C1"),
+                        ("fixed-h2", "threshold 0.05 delta0, 24 um cake", "C2")]:
+        sel = var == v
+        if not sel.any():
+            continue
+        F = np.array(sorted(set(t["force_dyn"][sel])))
+        m = np.array([np.nanmean(t["far_m_s"][sel & (t["force_dyn"] == f)]) for f in F])
+        sd = np.array([np.nanstd(t["far_m_s"][sel & (t["force_dyn"] == f)], ddof=1) for f in F])
+        ax.errorbar(F, m, yerr=sd, fmt="o-", ms=4, capsize=2, color=col, label=lab)
+    _sound_lines(ax, res, data_dir, chain=False)
+    ax.axvline(5e-3, color="0.5", lw=0.5)
+    ax.axvline(0.5, color="0.5", lw=0.5)
+    ax.text(5e-3, 1.5, " PD08 weak", fontsize=7, color="0.4")
+    ax.text(0.5, 1.5, " PD08 strong", fontsize=7, color="0.4")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("push force [dyn]")
+    ax.set_ylabel("far-end sound speed [m/s]")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=6.5, loc="upper left")
+    ax.set_title("RBD cake (sound-rbd-weak) against the push force, 5 cakes per point", fontsize=9)
+    return png(fig, outdir, "soundspeed_force")
+
+
+def fig_sound_phi(res, data_dir, outdir):
+    """make studies: c_s(phi), cakes compressed quasi-statically and pushed
+    by 5e-3 dyn beside an unpushed twin, with the power-law fit."""
+    t = sandio.read_csv(os.path.join(res, "studies", "soundspeed_phi.csv"))
+    st = np.array(t["state"])
+    sel = t["twin"] == 1
+    fig, ax = plt.subplots(figsize=(6.5, 4.6))
+    ax.plot(t["phi"][sel], t["far_m_s"][sel], "o", ms=3, alpha=0.4, color="C0", label="one cake")
+    groups = [("phi0", None)] + [("compressed", p) for p in (0.20, 0.25, 0.30, 0.35)]
+    X, Y, E = [], [], []
+    for s, p in groups:
+        q = sel & (st == s) if p is None else sel & (st == s) & (np.abs(t["phi"] - p) < 0.01)
+        if q.sum():
+            X.append(np.nanmean(t["phi"][q]))
+            Y.append(np.nanmean(t["far_m_s"][q]))
+            E.append(np.nanstd(t["far_m_s"][q], ddof=1) if q.sum() > 1 else 0)
+    ax.errorbar(X, Y, yerr=E, fmt="s-", color="C0", capsize=3, label="mean +- sd over cakes")
+    X, Y = np.array(X), np.array(Y)
+    if len(X) > 2:
+        b, a = np.polyfit(np.log(X[1:]), np.log(Y[1:]), 1)
+        xx = np.linspace(X[1], X[-1], 20)
+        ax.plot(xx, np.exp(a) * xx ** b, "k--", lw=1, label="fit over the compressed: c ~ phi^%.2g" % b)
+    _sound_lines(ax, res, data_dir, chain=False)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("filling factor")
+    ax.set_ylabel("far-end sound speed [m/s]")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=6.5)
+    ax.set_title("RBD cake compressed (0.05 m/s), released, quenched, pushed by 5e-3 dyn", fontsize=9)
+    return png(fig, outdir, "soundspeed_phi")
+
 def table(rows, cols, cls=None):
     out = ["<table><tr>%s</tr>" % "".join("<th>%s</th>" % html.escape(c) for c in cols)]
     for r in rows:
@@ -379,7 +508,13 @@ def main():
                       ("Cross-section of the cake (PD08 fig. cakecrosssection)", lambda: fig_cross_section(res, outdir)),
                       ("The cake under load (PD08 fig. setup)", lambda: fig_cake_frames(res, outdir)),
                       ("Compression studies: seeds, walls, size, speed, model (make studies)",
-                       lambda: fig_compression_studies(res, os.path.dirname(data), outdir))]:
+                       lambda: fig_compression_studies(res, os.path.dirname(data), outdir)),
+                      ("Sound speed against distance in the pushed cake and block (PD08 fig. soundspeed)",
+                       lambda: fig_soundspeed(res, os.path.dirname(data), outdir)),
+                      ("Sound speed against the push force (make studies)",
+                       lambda: fig_sound_force(res, os.path.dirname(data), outdir)),
+                      ("Sound speed against the filling factor (make studies)",
+                       lambda: fig_sound_phi(res, os.path.dirname(data), outdir))]:
         try:
             parts.append("<h2>%s</h2>\n%s" % (html.escape(title), fn()))
         except (OSError, KeyError, ValueError, IndexError) as e:
