@@ -34,3 +34,4 @@ include validation/local.mk
 include tests/local.mk
 include reports/local.mk
 include bench/local.mk
+include doc/local.mk

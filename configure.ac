@@ -76,6 +76,9 @@ AM_CONDITIONAL([HAVE_PYTHON_MPL], [test "x$PYTHON" != xfalse])
 AC_CHECK_TOOL([NM], [nm], [nm])
 AC_CHECK_TOOL([READELF], [readelf], [readelf])
 
+# help2man: the man pages from --help (the tarball carries them).
+AC_PATH_PROG([HELP2MAN], [help2man], [no])
+
 # LAMMPS, for the benchmark comparison only.
 AC_PATH_PROGS([LMP], [lmp lmp_serial], [no])
 

@@ -11,6 +11,8 @@
 
 static const char *usage_text =
 "Usage: sand-ref MODE [OPTIONS]\n"
+"   or: sand-ref --help | --version\n"
+"\n"
 "Reference solver: the head-on collision of two spheres (or a sphere and a\n"
 "flat) along the line of centres, JKR contact, integrated with CVODE.\n"
 "Units are cgs: cm, g, s, dyn, erg. Each option at most once.\n"
@@ -78,6 +80,7 @@ static const char *usage_text =
 "                       restitution, which writes CSV\n"
 "  --out FILE           write the result to FILE (complete or not at all)\n"
 "  --help               this text\n"
+"  --version            the version\n"
 "\n"
 "Exit status: 0 success, 1 the integration or the output failed, 2 bad input.\n";
 
@@ -393,6 +396,9 @@ static void parse(int argc, char **argv, options *o)
     for (int i = 1; i < argc; i++)
         if (strcmp(argv[i], "--help") == 0 || (i == 1 && strcmp(argv[i], "-h") == 0)) {
             fputs(usage_text, stdout);
+            exit(close_stdout(0));
+        } else if (i == 1 && strcmp(argv[i], "--version") == 0) {
+            printf("sand-ref (sand) %s\n", sand_version());
             exit(close_stdout(0));
         }
     if (argc < 2) die_input("MODE", "missing (collide, vcrit, restitution or vibrate)");

@@ -12,11 +12,11 @@ static void usage(FILE *fp)
 {
     fprintf(fp,
             "Usage: sand list\n"
-            "       sand fields\n"
-            "       sand show SCENE|FILE [--set KEY=VALUE ...]\n"
-            "       sand run SCENE|FILE [--set KEY=VALUE ...] [--out DIR] [--quiet]\n"
-            "       sand run --resume DIR [--quiet]\n"
-            "       sand --help | --version\n"
+            "   or: sand fields\n"
+            "   or: sand show SCENE|FILE [--set KEY=VALUE ...]\n"
+            "   or: sand run SCENE|FILE [--set KEY=VALUE ...] [--out DIR] [--quiet]\n"
+            "   or: sand run --resume DIR [--quiet]\n"
+            "   or: sand --help | --version\n"
             "\n"
             "Simulates micron-sized dust grains held by JKR adhesion, with rolling,\n"
             "sliding and twisting resistance, asperity dissipation and weak damping\n"

@@ -152,6 +152,8 @@ for fl in "" --flat; do
 done; done; done; done; done; done
 
 "$REF" --help | grep -q -- "--damp-fraction" ; ok $? "--help documents the options"
+# help2man reads the name and version from --version's first line.
+"$REF" --version | grep -q '^sand-ref (sand) [0-9][0-9.]*$'; ok $? "--version prints 'sand-ref (sand) VERSION'"
 out=$("$REF" collide --v 30 --format kv); st=$?
 echo "$out" | grep -q '^outcome=bounce$'; ok $(( st + $? )) "collide --v 30 --format kv: outcome=bounce"
 "$REF" restitution --n 3 --out "$tmpd/r.csv" && [ "$(grep -c 'bounce\|stick' "$tmpd/r.csv")" -eq 3 ]

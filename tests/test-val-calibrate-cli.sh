@@ -56,6 +56,10 @@ expect_err "negative --yield" "option --yield"
 ok $? "--yield 1.04e9 (dyn/cm^2) gives the default (preset 104 MPa) output"
 grep -q 'Y = 1.04e+09 dyn/cm^2 (104 MPa)' "$dir/cgs.out"; ok $? "the output prints Y in dyn/cm^2 and MPa"
 "$c" --help | grep -q -- '--yield Y .*dyn/cm^2'; ok $? "--help says --yield is in dyn/cm^2"
+# help2man reads the name and version from --version's first line.
+"$c" --version | grep -q '^sand-calibrate (sand) [0-9][0-9.]*$'; ok $? "--version prints 'sand-calibrate (sand) VERSION'"
+"${top_builddir:-.}/validation/sand-validate" --version | grep -q '^sand-validate (sand) [0-9][0-9.]*$'
+ok $? "sand-validate --version prints 'sand-validate (sand) VERSION'"
 
 # Issue 13 item 10: a binary file's bytes are not echoed to the terminal.
 # Control characters and bytes that are not UTF-8 come out as \xHH (the

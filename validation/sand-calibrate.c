@@ -15,17 +15,27 @@ static char default_data[1024];
 static void usage(FILE *f)
 {
     fprintf(f,
-        "usage: sand-calibrate [--data FILE] [--yield Y] [--root N] [--r-asp NM]\n"
+        "Usage: sand-calibrate [--data FILE] [--yield Y] [--root N] [--r-asp NM]\n"
+        "\n"
         "Fit h_asp, the asperity volume deformed per unit contact area [cm], so that\n"
         "the model's critical sticking velocity (JKR make/break energy plus the\n"
         "asperity loss at first contact, PD08 eqs. 7-10) matches measurements.\n"
+        "Prints the fit, each measurement's pull and v_crit(r) with and without it.\n"
+        "\n"
+        "Options:\n"
         "  --data FILE   measurements CSV: radius_um,v_crit_m_s,sigma_m_s,target,material,source\n"
         "                (default %s)\n"
         "  --yield Y     yield strength [dyn/cm^2, cgs like the rest of sand; 1 MPa = 1e7]\n"
         "                (default: the material preset's; silica 1.04e9 = 104 MPa)\n"
         "  --root N      only solve v_crit(h) = v for measurement N (1-based), no fit\n"
         "  --r-asp NM    radius of hemispherical asperities for the area fraction [nm] (default 1)\n"
-        "  --help        this text\n", default_data);
+        "  --help        this text\n"
+        "  --version     the version\n"
+        "\n"
+        "Environment:\n"
+        "  SAND_DATADIR  a directory of measurements, read instead of the installed ones\n"
+        "\n"
+        "Exit status: 0 done, 1 a fit or root find failed, 2 bad input.\n", default_data);
 }
 
 static int parse_pos(const char *opt, const char *s, double *x)
@@ -62,6 +72,7 @@ static int calibrate(int argc, char **argv)
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(a, "--help") == 0) { usage(stdout); return 0; }
+        else if (strcmp(a, "--version") == 0) { printf("sand-calibrate (sand) %s\n", sand_version()); return 0; }
         else if (strcmp(a, "--data") == 0 && v) { data = v; i++; }
         else if (strcmp(a, "--yield") == 0) { if (parse_pos(a, v, &x)) return 2; Y = x; i++; }
         else if (strcmp(a, "--r-asp") == 0) { if (parse_pos(a, v, &x)) return 2; r_asp = 1e-7 * x; i++; }

@@ -31,19 +31,26 @@ static const char *status_name(val_status s)
 static void usage(FILE *f)
 {
     fprintf(f,
-        "usage: sand-validate [--quick | --studies] [--out DIR] [--only TEXT] [--list]\n"
+        "Usage: sand-validate [--quick | --studies] [--out DIR] [--only TEXT] [--list]\n"
+        "\n"
         "Run the validation cases of sand against closed forms, the CVODE reference\n"
         "solver and the paper (Paszun & Dominik 2008); print TAP, write\n"
         "DIR/validation.csv, DIR/workprecision.csv, DIR/extremes.csv and the series\n"
         "the report plots. Exit status 1 when a case fails (a disagreement with\n"
         "the paper alone is a finding, not a failure).\n"
+        "\n"
+        "Options:\n"
         "  --quick      the fast subset (seconds; run by make check)\n"
         "  --studies    the long studies instead of the cases (hours; make studies):\n"
         "               seeds, wall speed, planes, cake size, the model's parameters\n"
         "  --out DIR    results directory (default: results; created if missing)\n"
         "  --only TEXT  run only the cases whose id contains TEXT\n"
         "  --list       list the case ids and exit\n"
-        "  --help       this text\n");
+        "  --help       this text\n"
+        "  --version    the version\n"
+        "\n"
+        "Environment:\n"
+        "  SAND_DATADIR  a directory of measurements, read instead of the installed ones\n");
 }
 
 static void write_row(FILE *f, const val_row *r)
@@ -77,6 +84,7 @@ static int validate_main(int argc, char **argv)
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (strcmp(a, "--help") == 0) { usage(stdout); return 0; }
+        else if (strcmp(a, "--version") == 0) { printf("sand-validate (sand) %s\n", sand_version()); return 0; }
         else if (strcmp(a, "--quick") == 0) quick = 1;
         else if (strcmp(a, "--studies") == 0) studies = 1;
         else if (strcmp(a, "--list") == 0) list = 1;
