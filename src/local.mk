@@ -23,7 +23,7 @@ SAND_BUILD_SRC = src/build.c src/build_rng.c src/build_pca.c src/build_rbd.c \
 # reference; runs and outputs.
 SAND_SCENE_SRC = src/scene_fields.c src/scene_text.c src/scene.c src/scene_set.c \
 	src/scene_print.c src/scene_doc.c src/scene_internal.h src/scene_run.c \
-	src/output.c src/output_internal.h src/outset.c src/xyz.c
+	src/output.c src/output_internal.h src/outset.c src/xyz.c src/vtp.c
 
 src_libsand_la_SOURCES = $(SAND_UTIL_SRC) $(SAND_FOUNDATION_SRC) $(SAND_SIM_SRC) $(SAND_OBS_SRC) \
 	$(SAND_BUILD_SRC) $(SAND_SCENE_SRC)

@@ -32,6 +32,9 @@ typedef struct sand_outset {
         char path[SAND_SCENE_PATH_MAX + 128]; /* in the stage */
         FILE *fp;
     } f[SAND_OUTSET_MAX];
+    /* Files written whole and closed (ParaView frames), any number. */
+    char (*whole)[64];
+    int n_whole, cap_whole;
 } sand_outset;
 
 /* Lock DIR (created if missing) and make the stage. resume: the stage
@@ -40,6 +43,14 @@ typedef struct sand_outset {
 SAND_INTERNAL int sand_outset_begin(sand_outset *o, const char *dir, const char *run, int resume);
 /* A new file of the set, in the stage (NULL and the message on failure). */
 SAND_INTERNAL FILE *sand_outset_open(sand_outset *o, const char *name);
+/* A file of the set written whole at once (a ParaView frame), in the
+ * stage; sand_outset_close_whole completes it (on disk) and adds it to
+ * the set. */
+SAND_INTERNAL FILE *sand_outset_open_whole(sand_outset *o, const char *name);
+SAND_INTERNAL int sand_outset_close_whole(sand_outset *o, FILE *fp, const char *name);
+/* A whole file the unfinished run completed before its checkpoint: it
+ * must be in the stage. */
+SAND_INTERNAL int sand_outset_adopt_whole(sand_outset *o, const char *name);
 /* A file of the unfinished run, cut to its length at the checkpoint. */
 SAND_INTERNAL FILE *sand_outset_reopen(sand_outset *o, const char *name, long long length);
 /* Where fp writes (for messages). */
@@ -53,5 +64,12 @@ SAND_INTERNAL int sand_outset_commit(sand_outset *o, const char *scene);
 /* Close every file, remove the stage unless keep (a checkpoint to resume
  * from), unlock. */
 SAND_INTERNAL void sand_outset_abort(sand_outset *o, int keep);
+
+/* ParaView output (vtp.c): a frame of the simulation as VTK XML PolyData,
+ * and the .pvd collection of the frames with their times. */
+SAND_INTERNAL int sand_vtp_write(FILE *fp, const sand_output_info *info, const sand_sim *sim);
+SAND_INTERNAL int sand_pvd_begin(FILE *fp, const sand_output_info *info);
+SAND_INTERNAL int sand_pvd_add(FILE *fp, double t, const char *file);
+SAND_INTERNAL int sand_pvd_end(FILE *fp);
 
 #endif

@@ -147,6 +147,54 @@ FILE *sand_outset_open(sand_outset *o, const char *name)
     return o->f[k].fp;
 }
 
+/* Record a whole file's name in the set. */
+static int whole_add(sand_outset *o, const char *name)
+{
+    if (o->n_whole == o->cap_whole) {
+        int cap = o->cap_whole ? 2 * o->cap_whole : 64;
+        void *p = realloc(o->whole, (size_t)cap * sizeof *o->whole);
+        if (!p) return sand_error(SAND_ENOMEM, "out of memory (output set)");
+        o->whole = p;
+        o->cap_whole = cap;
+    }
+    snprintf(o->whole[o->n_whole++], sizeof *o->whole, "%s", name);
+    return SAND_OK;
+}
+
+FILE *sand_outset_open_whole(sand_outset *o, const char *name)
+{
+    char p[SAND_SCENE_PATH_MAX + 128];
+    if (!plain_name(name)) {
+        sand_error(SAND_EINVAL, "output set: cannot add '%s'", name);
+        return NULL;
+    }
+    if (path_join(p, sizeof p, o->stage, name)) return NULL;
+    FILE *fp = fopen(p, "w");
+    if (!fp) sand_error(SAND_EIO, "%s: cannot write: %s", p, strerror(errno));
+    return fp;
+}
+
+int sand_outset_close_whole(sand_outset *o, FILE *fp, const char *name)
+{
+    char p[SAND_SCENE_PATH_MAX + 128];
+    path_join(p, sizeof p, o->stage, name);   /* it was opened by this name */
+    int bad = fflush(fp) != 0 || ferror(fp) || fsync(fileno(fp)) != 0, e = errno;
+    if (fclose(fp) != 0 && !bad) bad = 1, e = errno;
+    if (bad) return sand_error(SAND_EIO, "%s: write failed: %s", p, strerror(e ? e : EIO));
+    return whole_add(o, name);
+}
+
+int sand_outset_adopt_whole(sand_outset *o, const char *name)
+{
+    char p[SAND_SCENE_PATH_MAX + 128];
+    struct stat st;
+    int rc = path_join(p, sizeof p, o->stage, name);
+    if (rc) return rc;
+    if (!plain_name(name) || lstat(p, &st) != 0 || !S_ISREG(st.st_mode))
+        return sand_error(SAND_EIO, "%s: missing from the unfinished run (written before its checkpoint)", p);
+    return whole_add(o, name);
+}
+
 FILE *sand_outset_reopen(sand_outset *o, const char *name, long long length)
 {
     int k = outset_slot(o, name);
@@ -196,26 +244,46 @@ int sand_outset_sync(sand_outset *o, long long *lengths)
     return SAND_OK;
 }
 
-/* The names the manifest in DIR lists (an earlier run's), into names. */
-static int manifest_read(const sand_outset *o, char names[][64], int max)
+/* The names the manifest in DIR lists (an earlier run's), into *names
+ * (malloc'd; NULL and 0 when there is none or memory runs out: then the
+ * earlier run's files stay). */
+static int manifest_read(const sand_outset *o, char (**names)[64])
 {
     char p[SAND_SCENE_PATH_MAX + 64], line[256];
+    *names = NULL;
     if (path_join(p, sizeof p, o->dir, MANIFEST)) return 0;
     FILE *fp = fopen(p, "r");
     if (!fp) return 0;
-    int n = 0;
-    while (n < max && fgets(line, sizeof line, fp)) {
+    int n = 0, cap = 0;
+    while (fgets(line, sizeof line, fp)) {
         line[strcspn(line, "\r\n")] = '\0';
-        if (line[0] != '#' && plain_name(line)) memcpy(names[n++], line, strlen(line) + 1); /* < 64 */
+        if (line[0] == '#' || !plain_name(line)) continue;
+        if (n == cap) {
+            void *q = realloc(*names, (size_t)(cap = cap ? 2 * cap : 32) * sizeof **names);
+            if (!q) { n = 0; break; }
+            *names = q;
+        }
+        memcpy((*names)[n++], line, strlen(line) + 1); /* < 64 */
     }
+    if (!n) { free(*names); *names = NULL; }
     fclose(fp);
     return n;
+}
+
+/* Whether the set holds a file of this name. */
+static int outset_has(const sand_outset *o, const char *name)
+{
+    for (int k = 0; k < o->n; k++)
+        if (!strcmp(name, o->f[k].name)) return 1;
+    for (int k = 0; k < o->n_whole; k++)
+        if (!strcmp(name, o->whole[k])) return 1;
+    return 0;
 }
 
 int sand_outset_commit(sand_outset *o, const char *scene)
 {
     int rc = SAND_OK;
-    char dst[SAND_SCENE_PATH_MAX + 64], tmp[SAND_SCENE_PATH_MAX + 64];
+    char dst[SAND_SCENE_PATH_MAX + 128], tmp[SAND_SCENE_PATH_MAX + 128];
     struct stat st;
     /* 1. Every file complete on disk, or none moves. */
     for (int k = 0; k < o->n; k++) {
@@ -228,8 +296,8 @@ int sand_outset_commit(sand_outset *o, const char *scene)
         if (bad && !rc) rc = sand_error(SAND_EIO, "%s: write failed: %s", f->path, strerror(e));
     }
     /* 2. Every target a file (or nothing): else nothing moves. */
-    for (int k = 0; k < o->n && !rc; k++) {
-        if ((rc = path_join(dst, sizeof dst, o->dir, o->f[k].name))) break;
+    for (int k = 0; k < o->n + o->n_whole && !rc; k++) {
+        if ((rc = path_join(dst, sizeof dst, o->dir, k < o->n ? o->f[k].name : o->whole[k - o->n]))) break;
         if (lstat(dst, &st) == 0 && !S_ISREG(st.st_mode) && !S_ISLNK(st.st_mode))
             rc = sand_error(SAND_EIO, "%s: %s, not a file: nothing of this run was written into %s", dst,
                             S_ISDIR(st.st_mode) ? "is a directory" : "is a device, FIFO or socket", o->dir);
@@ -239,8 +307,8 @@ int sand_outset_commit(sand_outset *o, const char *scene)
         return rc;
     }
     /* 3. The manifest, staged, naming the run and its files. */
-    char old[SAND_OUTSET_MAX * 2][64];
-    int n_old = manifest_read(o, old, SAND_OUTSET_MAX * 2);
+    char (*old)[64];
+    int n_old = manifest_read(o, &old);
     FILE *m = NULL;
     if (!(rc = path_join(tmp, sizeof tmp, o->stage, MANIFEST)) && !(m = fopen(tmp, "w")))
         rc = sand_error(SAND_EIO, "%s: cannot write: %s", tmp, strerror(errno));
@@ -249,30 +317,36 @@ int sand_outset_commit(sand_outset *o, const char *scene)
         sand_put_escaped(m, scene, 0);
         fprintf(m, "), each complete; each names the run in its header (scene.cfg: the run is a hash of it)\n");
         for (int k = 0; k < o->n; k++) fprintf(m, "%s\n", o->f[k].name);
+        for (int k = 0; k < o->n_whole; k++) fprintf(m, "%s\n", o->whole[k]);
         int bad = fflush(m) != 0 || ferror(m) || fsync(fileno(m)) != 0, e = errno;
         if (fclose(m) != 0 || bad) rc = sand_error(SAND_EIO, "%s: write failed: %s", tmp, strerror(bad ? e : errno));
     }
     if (rc) {
+        free(old);
         sand_outset_abort(o, 0);
         return rc;
     }
     /* 4. Move the files, then the manifest; remove the earlier run's rest. */
-    for (int k = 0; k < o->n && !rc; k++) {
-        path_join(dst, sizeof dst, o->dir, o->f[k].name);
-        if (rename(o->f[k].path, dst) != 0)
+    for (int k = 0; k < o->n + o->n_whole && !rc; k++) {
+        const char *name = k < o->n ? o->f[k].name : o->whole[k - o->n];
+        path_join(dst, sizeof dst, o->dir, name);
+        if (k < o->n) snprintf(tmp, sizeof tmp, "%s", o->f[k].path);
+        else path_join(tmp, sizeof tmp, o->stage, name);
+        if (rename(tmp, dst) != 0)
             rc = sand_error(SAND_EIO, "%s: cannot move into place: %s (the files before it were moved; %s still "
                             "names the earlier run)", dst, strerror(errno), MANIFEST);
     }
     if (!rc) {
+        path_join(tmp, sizeof tmp, o->stage, MANIFEST);
         path_join(dst, sizeof dst, o->dir, MANIFEST);
         if (rename(tmp, dst) != 0) rc = sand_error(SAND_EIO, "%s: cannot move into place: %s", dst, strerror(errno));
     }
     for (int i = 0; i < n_old && !rc; i++) {
-        int mine = 0;
-        for (int k = 0; k < o->n; k++) mine |= !strcmp(old[i], o->f[k].name);
+        int mine = outset_has(o, old[i]);
         if (!mine && !path_join(dst, sizeof dst, o->dir, old[i]) && lstat(dst, &st) == 0 && S_ISREG(st.st_mode))
             unlink(dst);
     }
+    free(old);
     if (!rc) fsync(o->dir_fd);
     sand_outset_abort(o, 0);
     return rc;
@@ -287,6 +361,9 @@ void sand_outset_abort(sand_outset *o, int keep)
         }
     if (!keep && o->staged) remove_tree(o->stage);
     o->staged = 0;
+    free(o->whole);
+    o->whole = NULL;
+    o->n_whole = o->cap_whole = 0;
     if (o->dir_fd >= 0) close(o->dir_fd);   /* and the lock with it */
     o->dir_fd = -1;
 }

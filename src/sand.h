@@ -861,6 +861,7 @@ typedef struct sand_scene {
     struct {
         double csv_interval;     /* [s] between time-series rows; 0: every step */
         double xyz_interval;     /* [s] between XYZ frames; 0: no frames */
+        int vtp;                 /* ParaView frames too (.vtp, .pvd), at xyz_interval */
         int events;              /* write the event log */
         unsigned event_kinds;    /* which: bits 1u << SAND_EV_* (slips can come
                                     every step from every slipping contact) */
@@ -921,7 +922,8 @@ int sand_scene_fields_print(FILE *fp);
 int sand_scene_build(const sand_scene *s, sand_sim **sim);
 /* Build and run a scene, writing into dir (created if missing):
  * scene.cfg (the resolved scene), series.csv, events.csv (output.events),
- * frames.xyz (output.xyz_interval > 0), response.csv and soundspeed.csv
+ * frames.xyz (output.xyz_interval > 0), frames-NNNNNN.vtp and frames.pvd
+ * (output.vtp: ParaView), response.csv and soundspeed.csv
  * (observer "response"), compression.csv (observer "compression"), and
  * manifest.txt naming them and the run (a hash of the resolved scene,
  * named in every file's header too). The set is all or nothing: the

@@ -515,6 +515,8 @@ static int resolve_output(reader *r, sand_scene *sc)
         return bad_field(r, blame(r, walls, 2), "\"wall_force\" and \"filling_factor\" need walls");
     if ((sc->observers & SAND_OBS_COMPRESSION) && sc->n_walls != 2)
         return bad_field(r, blame(r, walls, 2), "\"compression\" needs two walls (one fixed, one moving)");
+    if (sc->output.vtp && !(sc->output.xyz_interval > 0))
+        return bad_field(r, "output.vtp", "the ParaView frames come at output.xyz_interval: expected it > 0 too");
     if (!given(r, "output.csv_interval")) sc->output.csv_interval = sc->time.duration / 1000; /* 1000 rows */
     return SAND_OK;
 }

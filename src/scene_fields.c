@@ -256,6 +256,9 @@ const scene_field sand_scene_fields[] = {
      .hi = INFINITY, .ends = "[)", .derived = "duration / 1000", .doc = "between series rows, 0: every step"},
     {.path = "output.xyz_interval", .type = SF_DOUBLE, AT(double, output.xyz_interval), .unit = "s", .lo = 0,
      .hi = INFINITY, .ends = "[)", .def = 0, .doc = "between XYZ frames, 0: none"},
+    {.path = "output.vtp", .type = SF_BOOL, AT(int, output.vtp), .def = 0,
+     .doc = "ParaView frames too, at output.xyz_interval: frames-NNNNNN.vtp (grains; contacts as lines with "
+            "their normal force) and frames.pvd (their times)"},
     {.path = "output.events", .type = SF_BOOL, AT(int, output.events), .def = 1, .doc = "write events.csv"},
     {.path = "output.event_kinds", .type = SF_MASK, AT(unsigned, output.event_kinds), .names = &sand_scene_event_kinds,
      .def = SAND_EV_MASK_ALL & ~(1u << SAND_EV_SAMPLE), .doc = "the kinds events.csv logs"},

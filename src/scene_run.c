@@ -250,10 +250,12 @@ int sand_scene_compress_opts(const sand_scene *s, const sand_sim *sim, sand_comp
 
 /* The files of a run, in the order they are opened (a resumed run opens
  * the same ones in the same order). */
-enum { RUN_SCENE, RUN_SERIES, RUN_EVENTS, RUN_FRAMES, RUN_RESPONSE, RUN_SOUND, RUN_COMPRESS, RUN_NFILES };
+enum { RUN_SCENE, RUN_SERIES, RUN_EVENTS, RUN_FRAMES, RUN_RESPONSE, RUN_SOUND, RUN_COMPRESS, RUN_PVD, RUN_NFILES };
 static const char *const run_file_names[RUN_NFILES] = {"scene.cfg",    "series.csv",     "events.csv",
                                                        "frames.xyz",   "response.csv",   "soundspeed.csv",
-                                                       "compression.csv"};
+                                                       "compression.csv", "frames.pvd"};
+/* The ParaView frames (output.vtp), written whole one by one: frame k. */
+#define RUN_VTP_NAME "frames-%06ld.vtp"
 
 typedef struct scene_run {
     const sand_scene *s;
@@ -280,6 +282,7 @@ typedef struct scene_run {
     double ck_t_next;       /* next checkpoint by simulated time */
     double ck_wall_last;    /* last checkpoint by wall clock */
     double ck_t;            /* time of the latest checkpoint; < 0: none */
+    long vtp_frames;        /* ParaView frames written */
 } scene_run;
 
 static double wall_clock(void)
@@ -387,6 +390,28 @@ static int run_frame(const sand_sim *sim, const sand_event *ev, void *ctx)
     int rc = sand_xyz_write(r->fp[RUN_FRAMES], &r->info, sand_sim_time(sim), n, g);
     free(g);
     return rc ? -run_write_error(r, RUN_FRAMES) : 0;
+}
+
+/* A ParaView frame, whole in its own file, and its line in frames.pvd. */
+static int run_vtp(const sand_sim *sim, const sand_event *ev, void *ctx)
+{
+    (void)ev;
+    scene_run *r = ctx;
+    char name[64], path[SAND_SCENE_PATH_MAX + 128];
+    snprintf(name, sizeof name, RUN_VTP_NAME, r->vtp_frames);
+    FILE *fp = sand_outset_open_whole(&r->set, name);
+    if (!fp) return -SAND_EIO;
+    int rc = sand_vtp_write(fp, &r->info, sim);
+    if (rc) {
+        snprintf(path, sizeof path, "%s/%s", r->set.stage, name);
+        rc = sand_error(rc, "%s: %s", path, sand_errmsg());
+        fclose(fp);
+        return -rc;
+    }
+    if ((rc = sand_outset_close_whole(&r->set, fp, name))) return -rc;
+    r->vtp_frames++;
+    if (sand_pvd_add(r->fp[RUN_PVD], sand_sim_time(sim), name)) return -run_write_error(r, RUN_PVD);
+    return 0;
 }
 
 static int run_event(const sand_sim *sim, const sand_event *ev, void *ctx)
@@ -649,6 +674,15 @@ static int run_files_io(scene_run *r, sand_ckpt *k, long long *len)
             return sand_error(SAND_EINVAL, "%s: an output '%.63s' this run does not write", k->path, name);
         if (!(r->fp[f] = sand_outset_reopen(&r->set, run_file_names[f], len[i]))) return SAND_EIO;
     }
+    /* The ParaView frames completed before the checkpoint are the run's. */
+    if (r->s->output.vtp) {
+        if ((rc = SAND_CK(k, r->vtp_frames))) return rc;
+        for (long i = 0; k->reading && i < r->vtp_frames; i++) {
+            char name[64];
+            snprintf(name, sizeof name, RUN_VTP_NAME, i);
+            if ((rc = sand_outset_adopt_whole(&r->set, name))) return rc;
+        }
+    }
     return SAND_OK;
 }
 
@@ -755,6 +789,14 @@ static int run_main(scene_run *r, sand_sim *sim, int resume)
         if (!run_open(r, RUN_FRAMES, resume)) { rc = SAND_EIO; goto out; }
         if ((rc = sand_sim_add_sampler(sim, s->output.xyz_interval, run_frame, r))) goto out;
     }
+    if (s->output.vtp) {
+        if (!run_open(r, RUN_PVD, resume)) { rc = SAND_EIO; goto out; }
+        if (!resume && sand_pvd_begin(r->fp[RUN_PVD], &r->info)) {
+            rc = run_write_error(r, RUN_PVD);
+            goto out;
+        }
+        if ((rc = sand_sim_add_sampler(sim, s->output.xyz_interval, run_vtp, r))) goto out;
+    }
     if (s->observers & SAND_OBS_RESPONSE) {
         sand_response_opts ro;
         if ((rc = sand_scene_response_opts(s, sim, &ro)) || (rc = sand_response_attach(sim, &ro, &r->resp))) goto out;
@@ -802,6 +844,7 @@ static int run_main(scene_run *r, sand_sim *sim, int resume)
     rc = sand_event_log_close(r->events);
     r->events = NULL;
     if (rc == SAND_EIO) rc = run_write_error(r, RUN_EVENTS);
+    if (!rc && r->fp[RUN_PVD] && sand_pvd_end(r->fp[RUN_PVD])) rc = run_write_error(r, RUN_PVD);
     if (!rc) rc = sand_outset_commit(&r->set, s->name);
 out:
     sand_ckpt_close(&k);

@@ -17,10 +17,11 @@ echo "1..10"
 
 # A cake pushed fast (contacts made, broken and slipping all the while, so
 # that slip episodes are open at every checkpoint), every output on: the
-# series, the event log with every kind, frames, the compression curve.
+# series, the event log with every kind, frames (XYZ and ParaView's, each
+# .vtp written whole), the compression curve.
 SCENE="cake-compress"
 SET="--set time.duration=3e-6 --set walls[1].speed=300 --set output.csv_interval=1e-8 --set output.xyz_interval=2e-7
- --set output.event_kinds=[\"made\",\"broken\",\"roll\",\"slide\",\"twist\"] --set output.checkpoint_interval=3e-7"
+ --set output.vtp=true --set output.event_kinds=[\"made\",\"broken\",\"roll\",\"slide\",\"twist\"] --set output.checkpoint_interval=3e-7"
 # shellcheck disable=SC2086
 "$SAND" run $SCENE $SET --out "$TMP/A" --quiet >/dev/null 2>"$TMP/e"; rc=$?
 slips=$(grep -c ',roll,\|,slide,\|,twist,' "$TMP/A/events.csv" 2>/dev/null)

@@ -1,0 +1,34 @@
+#!/bin/sh
+# test-vtp.sh — the ParaView output (output.vtp): a cake pushed fast
+# writes frames-NNNNNN.vtp and frames.pvd beside frames.xyz, in its output
+# set; tests/vtp_check.py parses them with Python's standard library and
+# compares them with frames.xyz, and reads them with VTK where
+# python3-vtk9 is installed. output.vtp without frames is refused.
+set -u
+NAME=vtp
+. "${top_srcdir:-.}/tests/tap.sh"
+if [ "$PYTHON" = false ]; then echo "1..0 # SKIP no Python (configure's PYTHON)"; exit 0; fi
+
+"$SAND" run cake-compress --set time.duration=2e-6 --set walls[1].speed=300 --set output.xyz_interval=4e-7 \
+    --set output.vtp=true --out "$TMP/run" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+nvtp=$(ls "$TMP/run" | grep -c '^frames-[0-9]*\.vtp$')
+check "sand run cake-compress --set output.vtp=true: exit $rc, $nvtp .vtp frames and frames.pvd" \
+    sh -c "test $rc -eq 0 && test $nvtp -gt 1 && test -s '$TMP/run/frames.pvd'"
+"$PYTHON" "$top_srcdir/tests/vtp_check.py" "$TMP/run" >"$TMP/tap" 2>&1; rc=$?
+# The checker's TAP, renumbered into this script's.
+while IFS= read -r line; do
+    case $line in
+        "ok "*"# SKIP"*) n=$((n + 1)); echo "ok $n - ${line#* - }" ;;
+        "ok "*) ok "${line#* - }" ;;
+        "not ok "*) not_ok "${line#* - }" ;;
+        1..*) ;;
+        *) echo "# $line" ;;
+    esac
+done <"$TMP/tap"
+check "vtp_check.py ran to its end (exit $rc)" grep -q '^1\.\.' "$TMP/tap"
+
+"$SAND" run pair-flat --set output.vtp=true --out "$TMP/no" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+check "output.vtp without output.xyz_interval: exit $rc, $(head -1 "$TMP/e")" \
+    sh -c "test $rc -eq 2 && grep -q \"field 'output.vtp'.*xyz_interval\" '$TMP/e' && test ! -e '$TMP/no/frames.pvd'"
+echo "1..$n"
+test "$failed" -eq 0
