@@ -1,6 +1,6 @@
 # reports: make report turns the results of make validate into
 # reports/out/report.html (self-contained) and PNG figures.
-EXTRA_DIST += reports/report.py
+EXTRA_DIST += reports/report.py reports/sandio.py
 .PHONY: report
 # The report always comes from a fresh validation run (seconds), and is
 # written even when a case fails, so that the failure can be read in it;

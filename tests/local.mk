@@ -85,6 +85,9 @@ EXTRA_DIST += tests/test-run-edges.sh tests/test-run-outputs.sh tests/test-check
 # Issue 15: the ParaView frames (output.vtp) parse and hold frames.xyz's numbers.
 TESTS += tests/test-vtp.sh
 EXTRA_DIST += tests/test-vtp.sh tests/vtp_check.py
+# reports/sandio.py reads what sand run writes.
+TESTS += tests/test-sandio.sh
+EXTRA_DIST += tests/test-sandio.sh tests/sandio_check.py
 
 # Tangential channels (issue 9): mode periods, rolling convention.
 check_PROGRAMS += tests/test-tangential-modes
