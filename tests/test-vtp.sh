@@ -27,6 +27,19 @@ while IFS= read -r line; do
 done <"$TMP/tap"
 check "vtp_check.py ran to its end (exit $rc)" grep -q '^1\.\.' "$TMP/tap"
 
+# A rerun with fewer frames into the same directory: the earlier run's
+# extra frames go (its manifest named them), beyond the 24 names the
+# manifest reader once held.
+"$SAND" run cake-compress --set time.duration=2e-6 --set walls[1].speed=300 --set output.xyz_interval=5e-8 \
+    --set output.vtp=true --out "$TMP/re" --quiet >/dev/null 2>&1
+many=$(ls "$TMP/re" | grep -c '\.vtp$')
+"$SAND" run cake-compress --set time.duration=2e-6 --set walls[1].speed=300 --set output.xyz_interval=4e-7 \
+    --set output.vtp=true --out "$TMP/re" --quiet >/dev/null 2>&1; rc=$?
+few=$(ls "$TMP/re" | grep -c '\.vtp$')
+check "a rerun writing $few frames where $many were: exit $rc, the earlier run's extra frames removed" \
+    sh -c "test $rc -eq 0 && test $many -gt 30 && test $few -eq $nvtp && test ! -e '$TMP/re/frames-000030.vtp' &&
+           test \"\$(grep -c '^frames-.*vtp\$' '$TMP/re/manifest.txt')\" -eq $few"
+
 "$SAND" run pair-flat --set output.vtp=true --out "$TMP/no" --quiet >/dev/null 2>"$TMP/e"; rc=$?
 check "output.vtp without output.xyz_interval: exit $rc, $(head -1 "$TMP/e")" \
     sh -c "test $rc -eq 2 && grep -q \"field 'output.vtp'.*xyz_interval\" '$TMP/e' && test ! -e '$TMP/no/frames.pvd'"
