@@ -40,6 +40,14 @@ check "a rerun writing $few frames where $many were: exit $rc, the earlier run's
     sh -c "test $rc -eq 0 && test $many -gt 30 && test $few -eq $nvtp && test ! -e '$TMP/re/frames-000030.vtp' &&
            test \"\$(grep -c '^frames-.*vtp\$' '$TMP/re/manifest.txt')\" -eq $few"
 
+# All or nothing: a directory where a frame goes refuses the whole set.
+mkdir -p "$TMP/blk/frames-000001.vtp"
+"$SAND" run cake-compress --set time.duration=2e-6 --set walls[1].speed=300 --set output.xyz_interval=4e-7 \
+    --set output.vtp=true --out "$TMP/blk" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+check "a directory where frames-000001.vtp goes: exit $rc, nothing written ($(head -c 100 "$TMP/e"))" \
+    sh -c "test $rc -eq 1 && grep -q 'frames-000001.vtp: is a directory' '$TMP/e' &&
+           test \"\$(ls -A '$TMP/blk')\" = frames-000001.vtp"
+
 "$SAND" run pair-flat --set output.vtp=true --out "$TMP/no" --quiet >/dev/null 2>"$TMP/e"; rc=$?
 check "output.vtp without output.xyz_interval: exit $rc, $(head -1 "$TMP/e")" \
     sh -c "test $rc -eq 2 && grep -q \"field 'output.vtp'.*xyz_interval\" '$TMP/e' && test ! -e '$TMP/no/frames.pvd'"
