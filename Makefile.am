@@ -35,3 +35,4 @@ include tests/local.mk
 include reports/local.mk
 include bench/local.mk
 include lammps/local.mk
+include doc/local.mk

@@ -987,6 +987,7 @@ typedef struct sand_scene {
     struct {
         double csv_interval;     /* [s] between time-series rows; 0: every step */
         double xyz_interval;     /* [s] between XYZ frames; 0: no frames */
+        int vtp;                 /* ParaView frames too (.vtp, .pvd), at xyz_interval */
         int events;              /* write the event log */
         unsigned event_kinds;    /* which: bits 1u << SAND_EV_* (slips can come
                                     every step from every slipping contact) */
@@ -1057,7 +1058,8 @@ int sand_scene_apply_settings(const sand_scene *s, sand_sim *sim);
 int sand_scene_export_lammps(const sand_scene *s, const char *dir);
 /* Build and run a scene, writing into dir (created if missing):
  * scene.cfg (the resolved scene), series.csv, events.csv (output.events),
- * frames.xyz (output.xyz_interval > 0), response.csv and soundspeed.csv
+ * frames.xyz (output.xyz_interval > 0), frames-NNNNNN.vtp and frames.pvd
+ * (output.vtp: ParaView), response.csv and soundspeed.csv
  * (observer "response"), compression.csv (observer "compression"), and
  * manifest.txt naming them and the run (a hash of the resolved scene,
  * named in every file's header too). The set is all or nothing: the
