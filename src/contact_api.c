@@ -272,6 +272,7 @@ int sand_law_pair(sand_law *law, const sand_law_body *i, const sand_law_body *j,
         if (wall) s->wnb_c[0] = 0; else s->nb_c[0] = 0;
         s->nc = 1;
     }
+    s->gc_valid = 0;   /* the engine's per-grain gather lists: this call's contact */
     int rc = SAND_OK;
     if (initial && !*live) rc = sand_contacts_initial(s);
     if (!rc) rc = sand_contacts_update(s);
