@@ -8,6 +8,10 @@ AC_REQUIRE_AUX_FILE([tap-driver.sh])
 AM_INIT_AUTOMAKE([foreign subdir-objects -Wall -Werror parallel-tests color-tests])
 AM_SILENT_RULES([yes])
 
+# -O3 unless CFLAGS is given: 14 % fewer instructions per step than -O2
+# (make bench, issue 12), the same results bit for bit (no contraction or
+# reassociation of floating point either way).
+: ${CFLAGS="-g -O3"}
 AC_PROG_CC
 AC_USE_SYSTEM_EXTENSIONS
 AM_PROG_AR
