@@ -9,7 +9,7 @@ bench: all $(BENCH)
 # Builders' part: the aggregate benchmark against LAMMPS (bench/aggregate.sh).
 EXTRA_PROGRAMS += bench/lammps-data bench/bench-sand
 noinst_HEADERS += bench/bench_scene.h
-EXTRA_DIST += bench/aggregate.lmp bench/aggregate.sh
+EXTRA_DIST += bench/aggregate.lmp bench/aggregate.sh bench/PROFILE.md
 bench_lammps_data_LDADD = src/libsand.a $(GSL_LIBS) -lm
 bench_bench_sand_LDADD = src/libsand.a $(GSL_LIBS) $(LIBCONFIG_LIBS) -lm
 BENCH_SH += bench/aggregate.sh
