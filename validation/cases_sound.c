@@ -46,6 +46,7 @@ typedef struct sound_one {
  * per-grain speeds at the nominal threshold appended to fp. */
 typedef struct sound_set {
     const char *scene;
+    const char *sets[3];      /* overrides (NULL: none) */
     int nseed;
     sound_one one[SOUND_SEEDS];
     double mean[SAND_RESPONSE_NTHR], sd[SAND_RESPONSE_NTHR]; /* far_mean over seeds [m/s] */
@@ -63,6 +64,7 @@ static int sound_one_run(sound_set *S, int seed, FILE *fp, sound_one *o)
     val_scene vs;
     val_scene_init(&vs, S->scene);
     if (seed > 0) val_scene_set(&vs, "seed=%d", seed);
+    for (int k = 0; k < 3 && S->sets[k]; k++) val_scene_set(&vs, "%s", S->sets[k]);
     if (seed <= 1) val_scene_cmd(&vs, S->cmd, sizeof S->cmd);
     sand_scene sc;
     sand_sim *s = NULL;
@@ -148,6 +150,8 @@ static sound_set weak = {.scene = "sound-rbd-weak", .nseed = SOUND_SEEDS};
 static sound_set strong = {.scene = "sound-rbd-strong", .nseed = SOUND_SEEDS};
 static sound_set ccp = {.scene = "sound-ccp"};
 static sound_set ccpw = {.scene = "sound-ccp-wallgrain"};
+/* the block with the normal force alone: what the tangential springs add */
+static sound_set ccpn = {.scene = "sound-ccp", .sets = {"channels.roll=false", "channels.slide=false", "channels.twist=false"}};
 
 /* The row: the set's seed mean at the nominal threshold, the driven
  * wall's code checks, and the threshold sensitivity in the note. */
@@ -178,14 +182,12 @@ static void sound_note(val_row *r, const sound_set *S)
 {
     int ns = S->nseed > 0 ? S->nseed : 1;
     char seeds[64];
-    if (ns > 1) snprintf(seeds, sizeof seeds, "%d cakes (seeds 1..%d), %zu-%zu grains", ns, ns, S->grains_min, S->grains_max);
+    if (ns > 1) snprintf(seeds, sizeof seeds, "%d cakes, %zu-%zu grains", ns, S->grains_min, S->grains_max);
     else snprintf(seeds, sizeof seeds, "%zu grains", S->grains_min);
-    val_note(r, "far end = the farthest %g of the grains by distance, mean of distance/t_response, then over %s: "
-             "%.4g +- %.2g m/s (sd over seeds) at %g delta0; threshold x0.1: %.4g, x3: %.4g m/s; median per grain "
-             "%.4g, least-squares slope %.4g m/s; force %g dyn; momentum residual %.1e, work residual %.1e; "
-             "%.1f s CPU; %s",
+    val_note(r, "far end (farthest %g by distance, mean d/t), %s: %.4g +- %.2g m/s (sd) at %g delta0; x0.1 %.4g, "
+             "x3 %.4g; median %.3g, slope %.3g m/s; residuals P %.1e, W %.1e; %s",
              S->far_fraction, seeds, S->mean[1], ns > 1 ? S->sd[1] : 0.0, S->threshold_delta0, S->mean[0], S->mean[2],
-             S->median, S->slope, S->force, S->p_worst, S->e_worst, S->cpu, S->cmd);
+             S->median, S->slope, S->p_worst, S->e_worst, S->cmd);
 }
 
 /* The paper's tolerance: its own value's precision widened by two
@@ -226,9 +228,8 @@ static int case_rbd_weak_roll(val_ctx *c, val_row *r)
               "times it");
     val_check_paper(r, "the far-end speed vs the rolling estimate", r->simulated);
     sound_note(r, &weak);
-    val_note(r, "rolling estimate %.4g m/s with PD08's k = 6 pi gamma, %.4g m/s with W07's k_r = 4 F_c/R (sand's "
-             "rolling spring); the cake is %.2f times the first, %.2f times the second (PD08: ~1.5)",
-             c_paper, c_w07, r->simulated / c_paper, r->simulated / c_w07);
+    val_note(r, "%.4g m/s with W07's k_r (sand's spring); cake / eq. 33: %.2f, / W07: %.2f (PD08: ~1.5)",
+             c_w07, r->simulated / c_paper, r->simulated / c_w07);
     return 0;
 }
 
@@ -256,8 +257,7 @@ static int case_rbd_weak_lab(val_ctx *c, val_row *r)
     paper_tol(r, &weak, lab, sig, "Teiser 2007 via PD08: 30 +- 4 m/s (validation/data/soundspeed_lab.csv)");
     val_check_paper(r, "the far-end speed vs the laboratory", r->simulated);
     sound_note(r, &weak);
-    val_note(r, "the laboratory's grains are 0.75 um in radius, phi 0.15: a rolling-dominated speed scales as "
-             "r^-1/2 (PD08 eq. 33), 0.89 times the 0.6 um cake's");
+    val_note(r, "the lab's grains: r 0.75 um (rolling speed r^-1/2: x0.89)");
     return 0;
 }
 
@@ -288,6 +288,10 @@ static int ccp_row(val_ctx *c, val_row *r, sound_set *S, const char *id, const c
     } else
         paper_tol(r, S, 600, 100, "PD08 sect. 3.2.3: ~600 m/s (+-100)");
     val_check_paper(r, "the far-end speed", r->simulated);
+    if (vs_chain && sound_set_run(c, &ccpn) == 0)
+        val_note(r, "normal force alone: %.4g m/s far end, slope %.4g (fcc of central springs: the chain's speed "
+                 "along [001], free sides less); the tangential springs stiffen the block",
+                 ccpn.mean[1], ccpn.slope);
     sound_note(r, S);
     return 0;
 }
