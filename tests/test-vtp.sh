@@ -29,21 +29,20 @@ check "vtp_check.py ran to its end (exit $rc)" grep -q '^1\.\.' "$TMP/tap"
 
 # A rerun with fewer frames into the same directory: the earlier run's
 # extra frames go (its manifest named them), beyond the 24 names the
-# manifest reader once held.
-"$SAND" run cake-compress --set time.duration=2e-6 --set walls[1].speed=300 --set output.xyz_interval=5e-8 \
-    --set output.vtp=true --out "$TMP/re" --quiet >/dev/null 2>&1
+# manifest reader once held. chain50: a cheap run of many frames.
+"$SAND" run chain50 --set output.xyz_interval=5e-9 --set output.vtp=true --out "$TMP/re" --quiet >/dev/null 2>&1
 many=$(ls "$TMP/re" | grep -c '\.vtp$')
-"$SAND" run cake-compress --set time.duration=2e-6 --set walls[1].speed=300 --set output.xyz_interval=4e-7 \
-    --set output.vtp=true --out "$TMP/re" --quiet >/dev/null 2>&1; rc=$?
+"$SAND" run chain50 --set output.xyz_interval=5e-8 --set output.vtp=true --out "$TMP/re" --quiet >/dev/null 2>&1
+rc=$?
 few=$(ls "$TMP/re" | grep -c '\.vtp$')
 check "a rerun writing $few frames where $many were: exit $rc, the earlier run's extra frames removed" \
-    sh -c "test $rc -eq 0 && test $many -gt 30 && test $few -eq $nvtp && test ! -e '$TMP/re/frames-000030.vtp' &&
+    sh -c "test $rc -eq 0 && test $many -gt 30 && test $few -eq 6 && test ! -e '$TMP/re/frames-000030.vtp' &&
            test \"\$(grep -c '^frames-.*vtp\$' '$TMP/re/manifest.txt')\" -eq $few"
 
 # All or nothing: a directory where a frame goes refuses the whole set.
 mkdir -p "$TMP/blk/frames-000001.vtp"
-"$SAND" run cake-compress --set time.duration=2e-6 --set walls[1].speed=300 --set output.xyz_interval=4e-7 \
-    --set output.vtp=true --out "$TMP/blk" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+"$SAND" run chain50 --set output.xyz_interval=5e-8 --set output.vtp=true --out "$TMP/blk" --quiet \
+    >/dev/null 2>"$TMP/e"; rc=$?
 check "a directory where frames-000001.vtp goes: exit $rc, nothing written ($(head -c 100 "$TMP/e"))" \
     sh -c "test $rc -eq 1 && grep -q 'frames-000001.vtp: is a directory' '$TMP/e' &&
            test \"\$(ls -A '$TMP/blk')\" = frames-000001.vtp"
