@@ -26,7 +26,7 @@ typedef struct val_row {
     double tol;               /* relative tolerance of the code checks */
     char tol_source[224];
     double paper_tol;         /* absolute tolerance on the paper value, row unit */
-    char paper_tol_source[160];
+    char paper_tol_source[256];
     val_status status;
     char note[512];           /* what failed, or the finding */
     double cpu;               /* CPU seconds */
