@@ -6,6 +6,7 @@ import base64, csv, html, io, os, sys
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import matplotlib.ticker
 import numpy as np
 from matplotlib.collections import PatchCollection
 from matplotlib.patches import Circle
@@ -438,15 +439,15 @@ def fig_sound_force(res, data_dir, outdir):
     _sound_lines(ax, res, data_dir, chain=False)
     ax.axvline(5e-3, color="0.5", lw=0.5)
     ax.axvline(0.5, color="0.5", lw=0.5)
-    ax.text(5e-3, 1.5, " PD08 weak", fontsize=7, color="0.4")
-    ax.text(0.5, 1.5, " PD08 strong", fontsize=7, color="0.4")
+    for x, lab in ((5e-3, " PD08 weak"), (0.5, " PD08 strong")):
+        ax.text(x, 0.02, lab, fontsize=7, color="0.4", transform=ax.get_xaxis_transform())
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("push force [dyn]")
     ax.set_ylabel("far-end sound speed [m/s]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=6.5, loc="upper left")
-    ax.set_title("RBD cake (sound-rbd-weak) against the push force, 5 cakes per point", fontsize=9)
+    ax.set_title("RBD cake (sound-rbd-weak) against the push force, %d cakes per point" % len(set(t["seed"])), fontsize=9)
     return png(fig, outdir, "soundspeed_force")
 
 
@@ -476,6 +477,11 @@ def fig_sound_phi(res, data_dir, outdir):
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("filling factor")
+    ax.set_xticks([0.15, 0.2, 0.25, 0.3, 0.35])
+    ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_ylabel("far-end sound speed [m/s]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=6.5)
