@@ -8,13 +8,26 @@ AC_REQUIRE_AUX_FILE([tap-driver.sh])
 AM_INIT_AUTOMAKE([foreign subdir-objects -Wall -Werror parallel-tests color-tests])
 AM_SILENT_RULES([yes])
 
+# -O3 unless CFLAGS is given: 14 % fewer instructions per step than -O2
+# (make bench, issue 12), the same results bit for bit (no contraction or
+# reassociation of floating point either way).
+: ${CFLAGS="-g -O3"}
 AC_PROG_CC
 AC_USE_SYSTEM_EXTENSIONS
 AM_PROG_AR
 AC_PROG_AWK
-AC_PROG_RANLIB
+# Shared and static libsand and libsandref (libtool).
+LT_PREREQ([2.4])
+LT_INIT
+# libtool -version-info CURRENT:REVISION:AGE of both libraries: bump it
+# when sand.h or sandref.h changes (a removed or changed symbol resets AGE).
+AC_SUBST([SAND_LT_VERSION], [0:0:0])
 
 AC_SEARCH_LIBS([sqrt], [m])
+
+# OpenMP for the engine's loops over grains and contacts (src/sim_internal.h:
+# results bit for bit the same for any thread count); without it, one thread.
+AC_OPENMP
 
 # GSL: quadrature, root finding, least squares.
 PKG_CHECK_MODULES([GSL], [gsl >= 2.5], [],
@@ -71,6 +84,9 @@ AM_CONDITIONAL([HAVE_PYTHON_MPL], [test "x$PYTHON" != xfalse])
 AC_CHECK_TOOL([NM], [nm], [nm])
 AC_CHECK_TOOL([READELF], [readelf], [readelf])
 
+# help2man: the man pages from --help (the tarball carries them).
+AC_PATH_PROG([HELP2MAN], [help2man], [no])
+
 # LAMMPS, for the benchmark comparison only.
 AC_PATH_PROGS([LMP], [lmp lmp_serial], [no])
 
@@ -116,7 +132,7 @@ AC_SUBST([SAND_CFLAGS_SAN])
 WARN_CFLAGS="-Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes"
 AC_SUBST([WARN_CFLAGS])
 
-AC_CONFIG_FILES([Makefile])
+AC_CONFIG_FILES([Makefile src/sand.pc reference/sandref.pc])
 AC_OUTPUT
 # issue 16: the one summary line
 AS_IF([test "x$sand_lammps" = xyes],

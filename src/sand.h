@@ -296,6 +296,14 @@ typedef struct sand_wall {
     double f[3], t[3];
     double work;  /* [erg] */
     size_t n_contacts;
+    /* A driven wall (sand_sim_set_wall_mass; mass 0: kinematic): it moves
+     * along the unit vector axis only, pushed by the applied force (along
+     * axis) and the grains' reaction; travel = its displacement along axis
+     * since the first step [cm] (the applied force's work is force x travel). */
+    double mass;  /* [g] */
+    double axis[3];
+    double force; /* [dyn] */
+    double travel;
 } sand_wall;
 
 /* One contact (read-only view). j is a grain index, or a wall index when
@@ -441,6 +449,16 @@ long sand_sim_add_wall(sand_sim *sim, const double x[3], const double v[3], doub
 long sand_sim_add_plane(sand_sim *sim, const double x[3], const double n[3], const double v[3]);
 /* Change a wall's prescribed velocity (allowed at any time). */
 int sand_sim_set_wall_velocity(sand_sim *sim, size_t k, const double v[3]);
+/* Give wall k a mass [g] > 0 (before the first step): it is then
+ * integrated with the grains (the same integrator and time step), moving
+ * along the unit vector axis (normalised) only, a piston, driven by the
+ * constant applied force `force` [dyn] along axis and by the grains'
+ * reaction; its velocity keeps only its component along axis. A grain
+ * touching it has the reduced mass m M / (m + M) (time step, damping). */
+int sand_sim_set_wall_mass(sand_sim *sim, size_t k, double mass, const double axis[3], double force);
+/* Change a driven wall's applied force [dyn] (allowed at any time: a
+ * force switched on after the grains have settled). */
+int sand_sim_set_wall_force(sand_sim *sim, size_t k, double force);
 
 /* Settings (before the first step; otherwise SAND_EINVAL). */
 /* Default channels: SAND_CH_NORMAL | SAND_CH_TANGENTIAL. */
@@ -525,6 +543,13 @@ int sand_sim_set_allow_coarse(sand_sim *sim, int allow);
  * Checked every check_every steps (default 1000) and at the end of each
  * sand_sim_run. */
 int sand_sim_set_energy_check(sand_sim *sim, double tol, uint64_t check_every);
+/* Threads of the force and integration loops (OpenMP; 0, the default:
+ * OMP_NUM_THREADS, else one: threads on a machine busy with other work
+ * wait for each other at every loop's end; a build without OpenMP runs
+ * one).
+ * The results are bit for bit the same for any count: each contact is
+ * evaluated on its own and every sum is taken in the contacts' order. */
+int sand_sim_set_threads(sand_sim *sim, int threads);
 
 /* Observers of events; mask of (1u << kind) bits. */
 int sand_sim_add_observer(sand_sim *sim, unsigned mask, sand_observer_fn fn, void *ctx);
@@ -682,6 +707,12 @@ typedef struct sand_response_opts {
     size_t skip;          /* nearest grains left out of the slope (the launch) */
     double far_fraction;  /* the far end: this fraction of the grains, farthest first */
     int stop_when_all;    /* stop the run once every grain responded at every threshold */
+    /* NULL: displacement from the grain's position at attach. Else a twin
+     * of the simulation (the same grains, unpushed), stepped before it at
+     * every step by the caller: displacement from the twin's grain now,
+     * so that a cake that moves by itself (a compressed cake relaxing)
+     * responds only to the push. Not saved in a checkpoint. */
+    const sand_sim *baseline;
 } sand_response_opts;
 
 /* The summary at one threshold, over the responders past the `skip`
@@ -690,14 +721,18 @@ typedef struct sand_response_opts {
  * (the times carry the scatter: where they scatter, as in a porous cake,
  * the first is diluted towards 0 and the second is not; on a chain they
  * agree); then the mean and sample scatter of distance / time over the
- * responders among the farthest far_fraction of all grains, and the
- * farthest responder's distance / time. Speeds [cm/s]; NAN: undefined. */
+ * responders among the farthest far_fraction of all grains (from the
+ * distance far_from on), the median distance / time over the responders
+ * past skip, and the farthest responder's distance / time. Speeds
+ * [cm/s]; NAN: undefined. */
 typedef struct sand_response_summary {
     double threshold;        /* [cm] */
     size_t n, responded;
     double slope, front;
     double far_mean, far_sd;
     size_t far_n, far_total; /* responders among the far end, its size */
+    double far_from;         /* the far end's nearest distance [cm] */
+    double median;           /* median distance / time over the responders past skip */
     double end_speed;
     double t_last;           /* the latest response time [s] */
 } sand_response_summary;
@@ -711,7 +746,7 @@ size_t sand_response_count(const sand_response *r);
 double sand_response_threshold(const sand_response *r, int k);   /* [cm], k < NTHR */
 double sand_response_distance(const sand_response *r, size_t grain);
 const double *sand_response_x0(const sand_response *r, size_t grain);
-double sand_response_time(const sand_response *r, int k, size_t grain); /* NAN: none */
+double sand_response_time(const sand_response *r, int k, size_t grain); /* since attach [s]; NAN: none */
 int sand_response_summarize(const sand_response *r, int k, sand_response_summary *s);
 
 /* Compression of a cake between two walls (obs_compress.c; PD08 sect.
@@ -881,15 +916,19 @@ enum {
 #define SAND_SCENE_MAX_WALLS 4
 #define SAND_SCENE_PATH_MAX 1024
 
-/* A wall: a kinematic grain (PD08 uses 100 um ones), placed against the
- * grains along a coordinate axis and moved at a prescribed speed; the
- * force on it is recorded, never integrated. radius = SAND_FLAT: a plane. */
+/* A wall: a grain (PD08 uses 100 um ones) or a plane (radius =
+ * SAND_FLAT), placed against the grains along a coordinate axis; moved
+ * at a prescribed speed (kinematic), or, with a mass, driven by a
+ * constant force along the axis against the grains' reaction. The force
+ * of the grains on it is recorded. */
 typedef struct sand_scene_wall {
     double radius; /* [cm], or SAND_FLAT */
     int axis;      /* 0, 1, 2 = x, y, z */
     int side;      /* -1: below the grains, +1: above them */
     double gap;    /* gap between its surface and the outermost grain [cm] */
     double speed;  /* prescribed speed towards the grains [cm/s] */
+    double mass;   /* [g]; > 0: driven (sand_sim_set_wall_mass), speed its initial one */
+    double force;  /* applied force towards the grains [dyn] (a driven wall) */
 } sand_scene_wall;
 
 /* A fully resolved scene: every field has its value (defaults filled). */
@@ -942,11 +981,13 @@ typedef struct sand_scene {
         int allow_coarse;        /* accept a step below the integrator's floor
                                     (sand_sim_set_allow_coarse) */
         double max_steps;        /* refuse a run of more steps than this */
+        long threads;            /* sand_sim_set_threads; 0: OMP_NUM_THREADS */
     } time;
     unsigned observers;          /* SAND_OBS_* */
     struct {
         double csv_interval;     /* [s] between time-series rows; 0: every step */
         double xyz_interval;     /* [s] between XYZ frames; 0: no frames */
+        int vtp;                 /* ParaView frames too (.vtp, .pvd), at xyz_interval */
         int events;              /* write the event log */
         unsigned event_kinds;    /* which: bits 1u << SAND_EV_* (slips can come
                                     every step from every slipping contact) */
@@ -1017,7 +1058,8 @@ int sand_scene_apply_settings(const sand_scene *s, sand_sim *sim);
 int sand_scene_export_lammps(const sand_scene *s, const char *dir);
 /* Build and run a scene, writing into dir (created if missing):
  * scene.cfg (the resolved scene), series.csv, events.csv (output.events),
- * frames.xyz (output.xyz_interval > 0), response.csv and soundspeed.csv
+ * frames.xyz (output.xyz_interval > 0), frames-NNNNNN.vtp and frames.pvd
+ * (output.vtp: ParaView), response.csv and soundspeed.csv
  * (observer "response"), compression.csv (observer "compression"), and
  * manifest.txt naming them and the run (a hash of the resolved scene,
  * named in every file's header too). The set is all or nothing: the

@@ -508,6 +508,26 @@ static int resolve_channels(reader *r, sand_scene *sc)
     return SAND_OK;
 }
 
+/* A wall's field, for a message: its setting in the k-th wall. */
+static const config_setting_t *wall_setting(const reader *r, int k, const char *key)
+{
+    const config_setting_t *l = config_setting_get_member(r->root, "walls");
+    const config_setting_t *w = l ? config_setting_get_elem(l, (unsigned)k) : NULL;
+    const config_setting_t *m = w ? config_setting_get_member(w, key) : NULL;
+    return m ? m : w ? w : l;
+}
+
+static int resolve_walls(reader *r, sand_scene *sc)
+{
+    for (int k = 0; k < sc->n_walls; k++) {
+        const sand_scene_wall *W = &sc->walls[k];
+        if (W->force != 0 && !(W->mass > 0))
+            return bad(r, wall_setting(r, k, "force"), NULL,
+                       "an applied force (%g dyn) needs a driven wall: set walls[%d].mass > 0 g", W->force, k);
+    }
+    return SAND_OK;
+}
+
 static int resolve_output(reader *r, sand_scene *sc)
 {
     static const char *const walls[] = {"observers", "walls"};
@@ -515,6 +535,8 @@ static int resolve_output(reader *r, sand_scene *sc)
         return bad_field(r, blame(r, walls, 2), "\"wall_force\" and \"filling_factor\" need walls");
     if ((sc->observers & SAND_OBS_COMPRESSION) && sc->n_walls != 2)
         return bad_field(r, blame(r, walls, 2), "\"compression\" needs two walls (one fixed, one moving)");
+    if (sc->output.vtp && !(sc->output.xyz_interval > 0))
+        return bad_field(r, "output.vtp", "the ParaView frames come at output.xyz_interval: expected it > 0 too");
     if (!given(r, "output.csv_interval")) sc->output.csv_interval = sc->time.duration / 1000; /* 1000 rows */
     return SAND_OK;
 }
@@ -543,6 +565,7 @@ static int scene_from_config(reader *r, config_t *cfg, sand_scene *sc)
     if (!rc) rc = resolve_material(r, sc);
     if (!rc) rc = resolve_geometry(r, sc);
     if (!rc) rc = resolve_channels(r, sc);
+    if (!rc) rc = resolve_walls(r, sc);
     if (!rc) rc = resolve_output(r, sc);
     free(r->seen);
     r->seen = NULL;

@@ -196,16 +196,20 @@ const scene_field sand_scene_fields[] = {
 
     {.path = "walls", .type = SF_LIST, AT(sand_scene_wall *, walls), AT2(int, n_walls),
      .size = sizeof(sand_scene_wall), .lo = 0, .hi = SAND_SCENE_MAX_WALLS,
-     .kinds = KIND(CHAIN) | AGGREGATES, .doc = "kinematic wall grains (a pair has geometry.wall)"},
+     .kinds = KIND(CHAIN) | AGGREGATES, .doc = "wall grains or planes, kinematic or driven (a pair has geometry.wall)"},
     {.path = "walls[]", .type = SF_GROUP, .doc = "one wall"},
     {.path = "walls[].radius", .type = SF_RADIUS, WALL_AT(double, radius), .unit = "cm", .lo = 0, .hi = 10,
      .ends = "(]", REQ, .doc = "wall radius, or \"flat\": a plane"},
     {.path = "walls[].at", .type = SF_AT, WALL_AT(int, axis), WALL_AT2(int, side),
      .names = &sand_scene_wall_at, REQ, .doc = "axis, and side of the grains"},
-    {.path = "walls[].gap", .type = SF_DOUBLE, WALL_AT(double, gap), .unit = "cm", .lo = 0, .hi = 10, .def = 0,
-     .doc = "surface gap to the outermost grain"},
+    {.path = "walls[].gap", .type = SF_DOUBLE, WALL_AT(double, gap), .unit = "cm", .lo = -10, .hi = 10, .def = 0,
+     .doc = "surface gap to the outermost grain (< 0: an overlap, e.g. the JKR rest overlap)"},
     {.path = "walls[].speed", .type = SF_DOUBLE, WALL_AT(double, speed), .unit = "cm/s", .lo = -3e6, .hi = 3e6,
-     .def = 0, .doc = "prescribed speed towards the grains"},
+     .def = 0, .doc = "prescribed speed towards the grains (a driven wall: its initial speed)"},
+    {.path = "walls[].mass", .type = SF_DOUBLE, WALL_AT(double, mass), .unit = "g", .lo = 0, .hi = 1e6, .def = 0,
+     .doc = "0: kinematic (the speed kept); > 0: driven, integrated with the grains along its axis"},
+    {.path = "walls[].force", .type = SF_DOUBLE, WALL_AT(double, force), .unit = "dyn", .lo = -1e6, .hi = 1e6,
+     .def = 0, .doc = "a driven wall: constant applied force towards the grains (needs mass > 0)"},
 
     /* The channels: the engine's table (sand_channel) gives each switch,
      * group and parameter its doc, and each parameter its unit, range and
@@ -247,6 +251,10 @@ const scene_field sand_scene_fields[] = {
      * duration mistyped by decades asks for far more. */
     {.path = "time.max_steps", .type = SF_DOUBLE, AT(double, time.max_steps), .lo = 1, .hi = 1e300, .def = 1e9,
      .doc = "a run of more steps (duration / dt) is refused: raise it to run one"},
+    /* The results are bit for bit the same for any count (sim_internal.h). */
+    {.path = "time.threads", .type = SF_LONG, AT(long, time.threads), .lo = 0, .hi = 1024,
+     .flags = SF_ZERO_UNSET, .def = 0, .sdef = "OMP_NUM_THREADS",
+     .doc = "threads of the force and integration loops, 0: OMP_NUM_THREADS, else 1 (results are the same for any count)"},
 
     {.path = "observers", .type = SF_MASK, AT(unsigned, observers), .names = &sand_scene_observers,
      .def = SAND_OBS_ENERGIES, .doc = "what series.csv records besides the time"},
@@ -256,6 +264,9 @@ const scene_field sand_scene_fields[] = {
      .hi = INFINITY, .ends = "[)", .derived = "duration / 1000", .doc = "between series rows, 0: every step"},
     {.path = "output.xyz_interval", .type = SF_DOUBLE, AT(double, output.xyz_interval), .unit = "s", .lo = 0,
      .hi = INFINITY, .ends = "[)", .def = 0, .doc = "between XYZ frames, 0: none"},
+    {.path = "output.vtp", .type = SF_BOOL, AT(int, output.vtp), .def = 0,
+     .doc = "ParaView frames too, at output.xyz_interval: frames-NNNNNN.vtp (grains; contacts as lines with "
+            "their normal force) and frames.pvd (their times)"},
     {.path = "output.events", .type = SF_BOOL, AT(int, output.events), .def = 1, .doc = "write events.csv"},
     {.path = "output.event_kinds", .type = SF_MASK, AT(unsigned, output.event_kinds), .names = &sand_scene_event_kinds,
      .def = SAND_EV_MASK_ALL & ~(1u << SAND_EV_SAMPLE), .doc = "the kinds events.csv logs"},

@@ -123,6 +123,7 @@ int sand_scene_apply_settings(const sand_scene *s, sand_sim *sim)
     if ((rc = sand_sim_set_integrator(sim, s->time.integrator)) ||
         (rc = sand_sim_set_steps_per_period(sim, s->time.steps_per_period)) ||
         (rc = sand_sim_set_allow_coarse(sim, s->time.allow_coarse)) ||
+        (rc = sand_sim_set_threads(sim, (int)s->time.threads)) ||
         (s->time.dt > 0 && (rc = sand_sim_set_dt(sim, s->time.dt))))
         return rc;
     return SAND_OK;
@@ -187,6 +188,12 @@ int sand_scene_build(const sand_scene *s, sand_sim **out)
             } else
                 q = sand_sim_add_wall(sim, x, v, W->radius);
             if (q < 0) { rc = (int)-q; goto out; }
+            if (W->mass > 0) {
+                /* driven along its axis, the force towards the grains */
+                double ax[3] = {0, 0, 0};
+                ax[W->axis] = -W->side;
+                if ((rc = sand_sim_set_wall_mass(sim, (size_t)q, W->mass, ax, W->force))) goto out;
+            }
         }
     }
     rc = sand_scene_apply_settings(s, sim);
@@ -257,10 +264,12 @@ int sand_scene_compress_opts(const sand_scene *s, const sand_sim *sim, sand_comp
 
 /* The files of a run, in the order they are opened (a resumed run opens
  * the same ones in the same order). */
-enum { RUN_SCENE, RUN_SERIES, RUN_EVENTS, RUN_FRAMES, RUN_RESPONSE, RUN_SOUND, RUN_COMPRESS, RUN_NFILES };
+enum { RUN_SCENE, RUN_SERIES, RUN_EVENTS, RUN_FRAMES, RUN_RESPONSE, RUN_SOUND, RUN_COMPRESS, RUN_PVD, RUN_NFILES };
 static const char *const run_file_names[RUN_NFILES] = {"scene.cfg",    "series.csv",     "events.csv",
                                                        "frames.xyz",   "response.csv",   "soundspeed.csv",
-                                                       "compression.csv"};
+                                                       "compression.csv", "frames.pvd"};
+/* The ParaView frames (output.vtp), written whole one by one: frame k. */
+#define RUN_VTP_NAME "frames-%06ld.vtp"
 
 typedef struct scene_run {
     const sand_scene *s;
@@ -287,6 +296,7 @@ typedef struct scene_run {
     double ck_t_next;       /* next checkpoint by simulated time */
     double ck_wall_last;    /* last checkpoint by wall clock */
     double ck_t;            /* time of the latest checkpoint; < 0: none */
+    long vtp_frames;        /* ParaView frames written */
 } scene_run;
 
 static double wall_clock(void)
@@ -369,6 +379,8 @@ static int run_sample(const sand_sim *sim, const sand_event *ev, void *ctx)
             const sand_wall *w = sand_sim_wall(sim, (size_t)k);
             r->row[c++] = s->walls[k].side * w->f[s->walls[k].axis];
         }
+    for (int k = 0; k < s->n_walls; k++)
+        if (s->walls[k].mass > 0) r->row[c++] = sand_sim_wall(sim, (size_t)k)->travel;
     if (s->observers & SAND_OBS_CONTACTS) r->row[c++] = (double)sand_sim_contact_count(sim);
     if (s->observers & SAND_OBS_FILLING) r->row[c++] = run_filling(r, sim);
     if (sand_csv_row(r->fp[RUN_SERIES], r->ncol, r->row)) return -run_write_error(r, RUN_SERIES);
@@ -394,6 +406,28 @@ static int run_frame(const sand_sim *sim, const sand_event *ev, void *ctx)
     int rc = sand_xyz_write(r->fp[RUN_FRAMES], &r->info, sand_sim_time(sim), n, g);
     free(g);
     return rc ? -run_write_error(r, RUN_FRAMES) : 0;
+}
+
+/* A ParaView frame, whole in its own file, and its line in frames.pvd. */
+static int run_vtp(const sand_sim *sim, const sand_event *ev, void *ctx)
+{
+    (void)ev;
+    scene_run *r = ctx;
+    char name[64], path[SAND_SCENE_PATH_MAX + 128];
+    snprintf(name, sizeof name, RUN_VTP_NAME, r->vtp_frames);
+    FILE *fp = sand_outset_open_whole(&r->set, name);
+    if (!fp) return -SAND_EIO;
+    int rc = sand_vtp_write(fp, &r->info, sim);
+    if (rc) {
+        snprintf(path, sizeof path, "%s/%s", r->set.stage, name);
+        rc = sand_error(rc, "%s: %s", path, sand_errmsg());
+        fclose(fp);
+        return -rc;
+    }
+    if ((rc = sand_outset_close_whole(&r->set, fp, name))) return -rc;
+    r->vtp_frames++;
+    if (sand_pvd_add(r->fp[RUN_PVD], sand_sim_time(sim), name)) return -run_write_error(r, RUN_PVD);
+    return 0;
 }
 
 static int run_event(const sand_sim *sim, const sand_event *ev, void *ctx)
@@ -562,24 +596,26 @@ static int run_write_response(scene_run *r, const sand_sim *sim)
     }
     static const char *const scol[] = {"threshold_cm", "threshold_delta0", "grains", "responded", "slope_cm_s",
                                        "front_cm_s", "far_mean_cm_s", "far_sd_cm_s", "far_responded", "far_grains",
-                                       "end_speed_cm_s", "t_last_s"};
+                                       "end_speed_cm_s", "t_last_s", "far_from_cm", "median_cm_s"};
     snprintf(what, sizeof what,
              "sound speed from the first-response times (response.csv), one row per threshold: slope = least "
              "squares of distance against time over the responders past the %ld nearest grains, front = the "
              "inverse slope of time against distance over the same; far = "
-             "distance / time over the responders among the farthest %g of the grains (mean, sample sd); "
-             "end = the farthest responder's distance / time",
+             "distance / time over the responders among the farthest %g of the grains by distance, from "
+             "far_from on (mean, sample sd); median = of distance / time over the responders past the skip; "
+             "end = the farthest responder's distance / time; the rows' spread is the speed's sensitivity to "
+             "the threshold",
              r->s->output.response_skip, r->s->output.response_far);
     fp = r->fp[RUN_SOUND];
-    if (sand_csv_header(fp, &r->info, what, 12, scol)) return run_write_error(r, RUN_SOUND);
+    if (sand_csv_header(fp, &r->info, what, 14, scol)) return run_write_error(r, RUN_SOUND);
     for (int k = 0; k < SAND_RESPONSE_NTHR; k++) {
         sand_response_summary q;
         int rc = sand_response_summarize(R, k, &q);
         if (rc) return rc;
-        double v[12] = {q.threshold, r->s->output.response_threshold * sand_response_factors[k], (double)q.n,
+        double v[14] = {q.threshold, r->s->output.response_threshold * sand_response_factors[k], (double)q.n,
                         (double)q.responded, q.slope, q.front, q.far_mean, q.far_sd, (double)q.far_n,
-                        (double)q.far_total, q.end_speed, q.t_last};
-        if (sand_csv_row(fp, 12, v)) return run_write_error(r, RUN_SOUND);
+                        (double)q.far_total, q.end_speed, q.t_last, q.far_from, q.median};
+        if (sand_csv_row(fp, 14, v)) return run_write_error(r, RUN_SOUND);
     }
     return SAND_OK;
 }
@@ -655,6 +691,15 @@ static int run_files_io(scene_run *r, sand_ckpt *k, long long *len)
         if (f == RUN_NFILES || r->fp[f])
             return sand_error(SAND_EINVAL, "%s: an output '%.63s' this run does not write", k->path, name);
         if (!(r->fp[f] = sand_outset_reopen(&r->set, run_file_names[f], len[i]))) return SAND_EIO;
+    }
+    /* The ParaView frames completed before the checkpoint are the run's. */
+    if (r->s->output.vtp) {
+        if ((rc = SAND_CK(k, r->vtp_frames))) return rc;
+        for (long i = 0; k->reading && i < r->vtp_frames; i++) {
+            char name[64];
+            snprintf(name, sizeof name, RUN_VTP_NAME, i);
+            if ((rc = sand_outset_adopt_whole(&r->set, name))) return rc;
+        }
     }
     return SAND_OK;
 }
@@ -733,15 +778,22 @@ static int run_main(scene_run *r, sand_sim *sim, int resume)
                                                                 "F_wall3_dyn"};
     if (s->observers & SAND_OBS_WALL_FORCE)
         for (int q = 0; q < s->n_walls; q++) cols[c++] = wall_cols[q];
+    static const char *const travel_cols[SAND_SCENE_MAX_WALLS] = {"u_wall0_cm", "u_wall1_cm", "u_wall2_cm",
+                                                                  "u_wall3_cm"};
+    int driven = 0;
+    for (int q = 0; q < s->n_walls; q++)
+        if (s->walls[q].mass > 0) { cols[c++] = travel_cols[q]; driven = 1; }
     if (s->observers & SAND_OBS_CONTACTS) cols[c++] = "contacts";
     if (s->observers & SAND_OBS_FILLING) cols[c++] = "filling_factor";
     r->ncol = c;
     r->row = calloc((size_t)c, sizeof *r->row);
     if (!r->row) { rc = sand_error(SAND_ENOMEM, "out of memory"); goto out; }
-    char what[256];
+    char what[512];
     snprintf(what, sizeof what, "time series (dt %.6g s, %.6g steps per period of the %s mode, %.6g s, the fastest "
-                                "enabled; F_wall: force of the grains pushing wall k outwards)", sand_sim_dt(sim),
-             sand_sim_steps_per_period(sim), sand_mode_name(sand_sim_dt_mode(sim)), sand_sim_min_period(sim));
+                                "enabled; F_wall: force of the grains pushing wall k outwards%s)", sand_sim_dt(sim),
+             sand_sim_steps_per_period(sim), sand_mode_name(sand_sim_dt_mode(sim)), sand_sim_min_period(sim),
+             driven ? "; u_wall: a driven wall's travel towards the grains since t = 0, its applied force's work "
+                      "= force x u_wall" : "");
     if (!run_open(r, RUN_SERIES, resume)) { rc = SAND_EIO; goto out; }
     if (!resume && sand_csv_header(r->fp[RUN_SERIES], &r->info, what, c, cols)) {
         rc = run_write_error(r, RUN_SERIES);
@@ -761,6 +813,14 @@ static int run_main(scene_run *r, sand_sim *sim, int resume)
     if (s->output.xyz_interval > 0) {
         if (!run_open(r, RUN_FRAMES, resume)) { rc = SAND_EIO; goto out; }
         if ((rc = sand_sim_add_sampler(sim, s->output.xyz_interval, run_frame, r))) goto out;
+    }
+    if (s->output.vtp) {
+        if (!run_open(r, RUN_PVD, resume)) { rc = SAND_EIO; goto out; }
+        if (!resume && sand_pvd_begin(r->fp[RUN_PVD], &r->info)) {
+            rc = run_write_error(r, RUN_PVD);
+            goto out;
+        }
+        if ((rc = sand_sim_add_sampler(sim, s->output.xyz_interval, run_vtp, r))) goto out;
     }
     if (s->observers & SAND_OBS_RESPONSE) {
         sand_response_opts ro;
@@ -809,6 +869,7 @@ static int run_main(scene_run *r, sand_sim *sim, int resume)
     rc = sand_event_log_close(r->events);
     r->events = NULL;
     if (rc == SAND_EIO) rc = run_write_error(r, RUN_EVENTS);
+    if (!rc && r->fp[RUN_PVD] && sand_pvd_end(r->fp[RUN_PVD])) rc = run_write_error(r, RUN_PVD);
     if (!rc) rc = sand_outset_commit(&r->set, s->name);
 out:
     sand_ckpt_close(&k);

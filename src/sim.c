@@ -24,6 +24,7 @@ sand_sim *sand_sim_alloc(const sand_material *m)
     s->steps_per_period = SAND_STEPS_PER_PERIOD_DEFAULT;
     s->energy_tol = 0.1;
     s->check_every = 1000;
+    sand_sim_set_threads(s, 0);
     return s;
 }
 
@@ -33,11 +34,11 @@ void sand_sim_free(sand_sim *s)
     free(s->g); free(s->id); free(s->slot); free(s->load); free(s->w);
     free(s->sort_key); free(s->sort_g); free(s->rot);
     free(s->pgg); free(s->pgw);
-    free(s->c);
+    free(s->c); free(s->ce); free(s->scan); free(s->gc_start); free(s->gc_k); free(s->wc_k);
     free(s->nb_start); free(s->nb_j); free(s->nb_c);
     free(s->wnb_start); free(s->wnb_i); free(s->wnb_c);
     free(s->x_built); free(s->xw_built);
-    free(s->cell_head); free(s->cell_next); free(s->cell_of);
+    free(s->cell_head); free(s->cell_next); free(s->cell_of); free(s->big);
     free(s->fix); free(s->ev); free(s->obs);
     free(s);
 }
@@ -138,7 +139,45 @@ int sand_sim_set_wall_velocity(sand_sim *s, size_t k, const double v[3])
 {
     if (k >= s->nw) return sand_error(SAND_EINVAL, "wall %zu does not exist (%zu walls)", k, s->nw);
     if (!v || !finite3(v)) return sand_error(SAND_EINVAL, "wall %zu: velocity must be finite", k);
-    memcpy(s->w[k].v, v, sizeof s->w[k].v);
+    sand_wall *wl = &s->w[k];
+    memcpy(wl->v, v, sizeof wl->v);
+    if (wl->mass > 0) {
+        /* a driven wall keeps only its velocity along its axis */
+        double va = v[0] * wl->axis[0] + v[1] * wl->axis[1] + v[2] * wl->axis[2];
+        for (int d = 0; d < 3; d++) wl->v[d] = va * wl->axis[d];
+    }
+    return SAND_OK;
+}
+
+int sand_sim_set_wall_mass(sand_sim *s, size_t k, double mass, const double axis[3], double force)
+{
+    int rc = not_prepared(s, "sand_sim_set_wall_mass");
+    if (rc) return rc;
+    if (k >= s->nw) return sand_error(SAND_EINVAL, "wall %zu does not exist (%zu walls)", k, s->nw);
+    if (!(mass > 0 && isfinite(mass)))
+        return sand_error(SAND_EINVAL, "wall %zu: mass must be > 0 g and finite (got %g)", k, mass);
+    if (!isfinite(force))
+        return sand_error(SAND_EINVAL, "wall %zu: the applied force must be finite (got %g dyn)", k, force);
+    double nn = axis && finite3(axis) ? sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]) : 0.0;
+    if (!(nn > 0))
+        return sand_error(SAND_EINVAL, "wall %zu: the axis must be a finite non-zero vector", k);
+    sand_wall *wl = &s->w[k];
+    wl->mass = mass;
+    wl->force = force;
+    for (int d = 0; d < 3; d++) wl->axis[d] = axis[d] / nn;
+    /* a piston: only the velocity along its axis */
+    double va = wl->v[0] * wl->axis[0] + wl->v[1] * wl->axis[1] + wl->v[2] * wl->axis[2];
+    for (int d = 0; d < 3; d++) wl->v[d] = va * wl->axis[d];
+    return SAND_OK;
+}
+
+int sand_sim_set_wall_force(sand_sim *s, size_t k, double force)
+{
+    if (k >= s->nw) return sand_error(SAND_EINVAL, "wall %zu does not exist (%zu walls)", k, s->nw);
+    if (!(s->w[k].mass > 0)) return sand_error(SAND_EINVAL, "wall %zu is kinematic: only a driven wall takes a force", k);
+    if (!isfinite(force))
+        return sand_error(SAND_EINVAL, "wall %zu: the applied force must be finite (got %g dyn)", k, force);
+    s->w[k].force = force;
     return SAND_OK;
 }
 
@@ -260,6 +299,18 @@ int sand_sim_set_energy_check(sand_sim *s, double tol, uint64_t every)
     if (every == 0) return sand_error(SAND_EINVAL, "energy check interval must be >= 1 step");
     s->energy_tol = tol;
     s->check_every = every;
+    return SAND_OK;
+}
+
+int sand_sim_set_threads(sand_sim *s, int threads)
+{
+    if (threads < 0) return sand_error(SAND_EINVAL, "threads must be >= 0 (0: OMP_NUM_THREADS; got %d)", threads);
+    s->threads = threads;
+    s->nthreads = 1;
+#ifdef _OPENMP
+    const char *env = getenv("OMP_NUM_THREADS");
+    s->nthreads = threads > 0 ? threads : env && *env ? omp_get_max_threads() : 1;
+#endif
     return SAND_OK;
 }
 

@@ -19,7 +19,9 @@ static void kick(sand_sim *sim, double h)
         a_t[t] = h * sim->type_inv_m[t];
         b_t[t] = h * sim->type_inv_I[t];
     }
-    for (size_t i = 0; i < sim->n; i++) {
+    size_t n = sim->n;
+    SIM_PARALLEL_FOR(sim, n)
+    for (size_t i = 0; i < n; i++) {
         sand_grain *g = &sim->g[i];
         double a = a_t[g->type], b = b_t[g->type];
         for (int k = 0; k < 3; k++) {
@@ -27,16 +29,27 @@ static void kick(sand_sim *sim, double h)
             g->w[k] += b * g->t[k];
         }
     }
+    /* A driven wall: the applied force and the grains' push on it, along
+     * its axis (a piston), by the same rule as the grains. */
+    for (size_t w = 0; w < sim->nw; w++) {
+        sand_wall *wl = &sim->w[w];
+        if (!(wl->mass > 0)) continue;
+        double F = wl->force + wl->f[0] * wl->axis[0] + wl->f[1] * wl->axis[1] + wl->f[2] * wl->axis[2];
+        for (int k = 0; k < 3; k++) wl->v[k] += h * F / wl->mass * wl->axis[k];
+    }
 }
 
 static void drift(sand_sim *sim, double dt)
 {
-    for (size_t i = 0; i < sim->n; i++) {
+    size_t n = sim->n, nc = sim->nc;
+    SIM_PARALLEL_FOR(sim, n)
+    for (size_t i = 0; i < n; i++) {
         sand_grain *g = &sim->g[i];
         for (int k = 0; k < 3; k++) g->x[k] += dt * g->v[k];
     }
     if (sim->load) {
-        /* Work of constant external loads: F.dx + T.dtheta. */
+        /* Work of constant external loads: F.dx + T.dtheta (one sum, in
+         * the grains' order). */
         for (size_t i = 0; i < sim->n; i++) {
             const double *L = sim->load[i];
             const sand_grain *g = &sim->g[i];
@@ -47,13 +60,16 @@ static void drift(sand_sim *sim, double dt)
     for (size_t w = 0; w < sim->nw; w++) {
         sand_wall *wl = &sim->w[w];
         for (int k = 0; k < 3; k++) wl->x[k] += dt * wl->v[k];
+        if (wl->mass > 0) wl->travel += dt * (wl->v[0] * wl->axis[0] + wl->v[1] * wl->axis[1] + wl->v[2] * wl->axis[2]);
     }
     if (sim->state & SIM_STATE_POINTERS) {
         /* Contact pointers turn with their grain (W07); walls do not turn.
          * Each grain's turn as a matrix once per grain (sand_rotation). */
         double (*A)[9] = sim->rot;
-        for (size_t i = 0; i < sim->n; i++) sand_rotation(A[i], sim->g[i].w, dt);
-        for (size_t k = 0; k < sim->nc; k++) {
+        SIM_PARALLEL_FOR(sim, n)
+        for (size_t i = 0; i < n; i++) sand_rotation(A[i], sim->g[i].w, dt);
+        SIM_PARALLEL_FOR(sim, nc)
+        for (size_t k = 0; k < nc; k++) {
             sand_contact *q = &sim->c[k].pub;
             sand_rotate_by(q->n1, A[sim->c[k].i]);
             if (!q->j_is_wall) sand_rotate_by(q->n2, A[sim->c[k].j]);
@@ -62,7 +78,8 @@ static void drift(sand_sim *sim, double dt)
     if (sim->state & SIM_STATE_TWIST) {
         /* The twisting angle integrates the relative spin about the normal. */
         static const double zero[3] = {0, 0, 0};
-        for (size_t k = 0; k < sim->nc; k++) {
+        SIM_PARALLEL_FOR(sim, nc)
+        for (size_t k = 0; k < nc; k++) {
             sim_contact *c = &sim->c[k];
             sand_contact *q = &c->pub;
             const double *wi = sim->g[c->i].w;
@@ -75,7 +92,9 @@ static void drift(sand_sim *sim, double dt)
 
 int sand_integrate_forces(sand_sim *s)
 {
-    for (size_t i = 0; i < s->n; i++) {
+    size_t n = s->n;
+    SIM_PARALLEL_FOR(s, n)
+    for (size_t i = 0; i < n; i++) {
         sand_grain *g = &s->g[i];
         memset(g->f, 0, sizeof g->f);
         memset(g->t, 0, sizeof g->t);
@@ -86,12 +105,14 @@ int sand_integrate_forces(sand_sim *s)
     }
     int rc = sand_contacts_update(s);
     if (rc) return rc;
-    if (s->load)
-        for (size_t i = 0; i < s->n; i++)
+    if (s->load) {
+        SIM_PARALLEL_FOR(s, n)
+        for (size_t i = 0; i < n; i++)
             for (int k = 0; k < 3; k++) {
                 s->g[i].f[k] += s->load[i][k];
                 s->g[i].t[k] += s->load[i][3 + k];
             }
+    }
     return SAND_OK;
 }
 

@@ -51,6 +51,21 @@ typedef struct sim_contact {
                          plane, from its point x (the limit of r_j n2 of a sphere) */
 } sim_contact;
 
+/* What one contact's evaluation leaves for the step's serial pass
+ * (sim_contact.c): the contacts are evaluated in parallel, each into its
+ * own record, and their forces, losses and events are then taken in the
+ * contacts' order, so that every sum is the same for any thread count. */
+typedef struct sim_ceval {
+    double f[3], ti[3], tj[3];   /* force on j (-f on i), torques on i, j */
+    double n[3], delta;          /* a break: the normal and overlap it broke at */
+    double loss[SAND_NCHANNELS]; /* this step's loss: the dissipative normal
+                                    channels', the slipped springs' */
+    double dE;                   /* exact step: the energy its fix adds ... */
+    double sign;                 /* ... and the fix's direction */
+    unsigned slipped;            /* springs (bits) that slipped */
+    unsigned char broken, exact;
+} sim_ceval;
+
 /* A velocity change to apply after the step (event energy corrections). */
 typedef struct sim_fix {
     size_t i, j;
@@ -134,6 +149,20 @@ struct sand_sim {
     /* contacts */
     sim_contact *c;
     size_t nc, capc;
+    sim_ceval *ce;       /* [capce >= nc] each contact's last evaluation (scratch) */
+    size_t capce;
+    unsigned char *scan; /* [n] grains with an open list entry now overlapping (scratch) */
+    size_t capscan;
+    /* Each grain's contacts in the contacts' order (CSR over grains: 2 k,
+     * or 2 k + 1 where the grain is the contact's j), and the contacts
+     * with a wall: the forces are gathered per grain in parallel, each
+     * summed in the contacts' order. Rebuilt when the contacts changed
+     * (gc_valid = 0: a contact made, broken or moved). Scratch. */
+    size_t *gc_start, *gc_k, *wc_k;
+    size_t gc_start_cap, gc_k_cap, wc_k_cap, nwc;
+    int gc_valid;
+    int threads;         /* threads asked for (sand_sim_set_threads; 0: OMP_NUM_THREADS, else 1) ... */
+    int nthreads;        /* ... and used */
     /* neighbour list: CSR over grains, j > i; contact index or -1 */
     size_t *nb_start;    /* [n + 1] */
     size_t *nb_j;
@@ -152,9 +181,13 @@ struct sand_sim {
     size_t sort_cap;
     double (*xw_built)[3];
     double skin;
-    /* cells scratch */
-    size_t *cell_head, *cell_next, *cell_of;
-    size_t ncell_cap, cell_next_cap, cell_of_cap;
+    /* cells scratch: a hash table of the occupied cells (sim_cells.c) */
+    size_t *cell_head, *cell_next;
+    uint64_t *cell_of;      /* [n] each grain's cell (its Morton key) */
+    size_t *big;            /* the few grains too big for the cells, searched apart */
+    size_t ncell_cap, cell_next_cap, cell_of_cap, big_cap, nbig;
+    size_t ncell;           /* buckets of the last build */
+    uint64_t cell_tests;    /* pair distances tested by the last build */
     /* energy bookkeeping */
     sand_energy e;       /* dissipated, works accumulated; rest computed */
     double E0;           /* total at the start */
@@ -168,6 +201,27 @@ struct sand_sim {
     sim_observer *obs;
     size_t nobs, capobs;
 };
+
+/* The threads of the engine's loops over grains and contacts (OpenMP):
+ * sand_sim_set_threads, else OMP_NUM_THREADS, else one (sim->nthreads,
+ * resolved by sim.c: threads on a machine busy with other work wait for
+ * each other at every loop's end, and ran 5 to 17 times slower than one
+ * on the shared 2-core machine of issue 12, so more than one is asked
+ * for). Each
+ * iteration writes only its own grain or contact, and every sum over
+ * grains or contacts is taken afterwards in their order, so that the
+ * results are bit for bit those of one thread. Loops shorter than
+ * SIM_PARALLEL_MIN run on one (starting the threads costs more). */
+#define SIM_PARALLEL_MIN 512
+#ifdef _OPENMP
+#include <omp.h>
+static inline int sim_threads(const sand_sim *sim) { return sim->nthreads; }
+#define SIM_PRAGMA(x) _Pragma(#x)
+#define SIM_PARALLEL_FOR(sim, count) \
+    SIM_PRAGMA(omp parallel for schedule(static) num_threads(sim_threads(sim)) if ((count) >= SIM_PARALLEL_MIN))
+#else
+#define SIM_PARALLEL_FOR(sim, count)
+#endif
 
 /* The two bodies of a contact: j is a wall when `wall`. */
 static inline const double *sim_vel_j(const sand_sim *sim, size_t j, int wall)

@@ -39,7 +39,8 @@ int sand_sim_state_io(sand_sim *s, sand_ckpt *k)
         (rc = sand_ckpt_same(k, "observers", &s->nobs, sizeof s->nobs, 1, "the observers")))
         return rc;
     size_t n = s->n, nw = s->nw;
-    /* Grains, walls, time. */
+    /* Grains, walls (a driven wall's mass, axis, force and travel with
+     * them), time. */
     if ((rc = SAND_CKN(k, s->g, n)) || (rc = SAND_CKN(k, s->id, n)) || (rc = SAND_CKN(k, s->slot, n)) ||
         (rc = SAND_CKN(k, s->w, nw)) || (rc = SAND_CK(k, s->t)) || (rc = SAND_CK(k, s->step)) ||
         (rc = SAND_CK(k, s->stopped)) || (rc = SAND_CK(k, s->counts)))
@@ -56,6 +57,7 @@ int sand_sim_state_io(sand_sim *s, sand_ckpt *k)
     if ((rc = SAND_CK(k, s->nc)) ||
         (rc = sand_ckpt_array(k, "contacts", (void **)&s->c, &s->capc, sizeof *s->c, s->nc)))
         return rc;
+    if (k->reading) s->gc_valid = 0;   /* the gather lists follow the contacts read */
     if (k->reading)
         for (size_t q = 0; q < s->nc; q++) {
             sim_contact *c = &s->c[q];

@@ -1,6 +1,9 @@
 # TAP unit tests: one test-*.c per src/ module.
 noinst_HEADERS += tests/tap.h tests/turn.h tests/must.h
-TAP_LDADD = src/libsand.a $(GSL_LIBS) -lm
+TAP_LDADD = src/libsand.la $(GSL_LIBS) -lm
+# Tests of internals (SAND_INTERNAL, hidden: the shared library does not
+# export them) and of link-time wrapping link libsand statically.
+TAP_STATIC = $(AM_LDFLAGS) -static
 
 check_PROGRAMS += tests/test-material tests/test-jkr tests/test-plastic tests/test-errors
 tests_test_errors_LDADD = $(TAP_LDADD)
@@ -10,7 +13,7 @@ tests_test_plastic_LDADD = $(TAP_LDADD)
 TESTS += tests/test-material tests/test-jkr tests/test-plastic tests/test-errors
 
 # Simulation tests (sim part) go below this line.
-SIM_TEST_LDADD = reference/libsandref.a $(TAP_LDADD) $(SUNDIALS_LIBS)
+SIM_TEST_LDADD = reference/libsandref.la $(TAP_LDADD) $(SUNDIALS_LIBS)
 check_PROGRAMS += tests/test-sim-pair tests/test-sim-chain tests/test-contact \
 	tests/test-sim-energy tests/test-sim-dt tests/test-sim-order tests/test-sim-impact
 tests_test_sim_dt_LDADD = $(TAP_LDADD)
@@ -26,19 +29,26 @@ TESTS += tests/test-obs-response
 check_PROGRAMS += tests/test-contact-invariants
 tests_test_contact_invariants_LDADD = $(TAP_LDADD)
 TESTS += tests/test-contact-invariants
-check_PROGRAMS += tests/test-sim-plane
+check_PROGRAMS += tests/test-sim-plane tests/test-sim-wall-drive
+tests_test_sim_wall_drive_LDADD = $(TAP_LDADD)
+TESTS += tests/test-sim-wall-drive
 tests_test_sim_plane_LDADD = $(SIM_TEST_LDADD) $(LIBCONFIG_LIBS)
 TESTS += tests/test-sim-plane
 # Growth under allocation failure: realloc wrapped at link time (GNU ld).
 check_PROGRAMS += tests/test-sim-grow
 tests_test_sim_grow_LDADD = $(TAP_LDADD)
-tests_test_sim_grow_LDFLAGS = $(AM_LDFLAGS) -Wl,--wrap=realloc
+tests_test_sim_grow_LDFLAGS = $(TAP_STATIC) -Wl,--wrap=realloc
 TESTS += tests/test-sim-grow
 check_PROGRAMS += tests/test-sim-cells tests/test-sim-channels
 tests_test_sim_channels_LDADD = $(TAP_LDADD)
+tests_test_sim_channels_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-sim-channels
 tests_test_sim_cells_LDADD = $(TAP_LDADD)
 TESTS += tests/test-sim-cells
+# Threads: the same bytes for any thread count (issue 12).
+TESTS += tests/test-threads.sh
+EXTRA_DIST += tests/test-threads.sh
+AM_TESTS_ENVIRONMENT += OPENMP_CFLAGS='$(OPENMP_CFLAGS)'; export OPENMP_CFLAGS;
 # Symbol hygiene and layers of the libraries (nm, readelf, tsort).
 TESTS += tests/test-symbols.sh
 EXTRA_DIST += tests/test-symbols.sh
@@ -48,6 +58,7 @@ TESTS += tests/test-sim-pair tests/test-sim-chain tests/test-contact \
 # Builder tests go below this line.
 check_PROGRAMS += tests/test-build
 tests_test_build_LDADD = $(TAP_LDADD)
+tests_test_build_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-build
 
 # Scene and output tests go below this line.
@@ -69,6 +80,7 @@ EXTRA_DIST += tests/fuzz/README tests/fuzz/fuzz-common.h tests/fuzz/fuzz-scene.c
 check_PROGRAMS += tests/test-scene tests/test-scene-fields tests/test-output
 tests_test_scene_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
 tests_test_scene_fields_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
+tests_test_scene_fields_LDFLAGS = $(TAP_STATIC)
 tests_test_output_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
 TESTS += tests/test-scene tests/test-scene-fields tests/test-output tests/test-cli.sh
 EXTRA_DIST += tests/test-cli.sh
@@ -76,6 +88,12 @@ EXTRA_DIST += tests/test-cli.sh
 TESTS += tests/test-run-edges.sh tests/test-run-outputs.sh tests/test-checkpoint.sh
 EXTRA_DIST += tests/test-run-edges.sh tests/test-run-outputs.sh tests/test-checkpoint.sh \
 	tests/tap.sh
+# Issue 15: the ParaView frames (output.vtp) parse and hold frames.xyz's numbers.
+TESTS += tests/test-vtp.sh
+EXTRA_DIST += tests/test-vtp.sh tests/vtp_check.py
+# reports/sandio.py reads what sand run writes.
+TESTS += tests/test-sandio.sh
+EXTRA_DIST += tests/test-sandio.sh tests/sandio_check.py
 
 # Tangential channels (issue 9): mode periods, rolling convention.
 check_PROGRAMS += tests/test-tangential-modes

@@ -26,7 +26,7 @@ typedef struct val_row {
     double tol;               /* relative tolerance of the code checks */
     char tol_source[224];
     double paper_tol;         /* absolute tolerance on the paper value, row unit */
-    char paper_tol_source[160];
+    char paper_tol_source[256];
     val_status status;
     char note[512];           /* what failed, or the finding */
     double cpu;               /* CPU seconds */
@@ -108,6 +108,8 @@ extern const val_case val_cases_lammps[];
 extern const val_case val_cases_lammps_sand[];   /* issue 16: sand-lammps */
 extern const val_case val_cases_calib[];
 extern const val_case val_cases_compress[];
+extern const val_case val_cases_sound[];
 extern const val_case val_studies_compress[];
+extern const val_case val_studies_sound[];
 
 #endif
