@@ -9,8 +9,8 @@
  *   lammps-sand-restitution  e(v) of that pair at 20, 40 and 100 cm/s;
  *   lammps-sand-chain        the 50-grain chain pulse: every grain's final
  *                            position and velocity, the energies;
- *   lammps-sand-aggregate    a 2,000-grain PCA aggregate struck by a wall
- *                            sphere with every channel on (asperity loss,
+ *   lammps-sand-aggregate    a 2,000-grain PCA aggregate struck by two wall
+ *                            spheres with every channel on (asperity loss,
  *                            rolling, sliding, twisting slips, damping,
  *                            breaks, the wall's work): every energy term
  *                            and the contact counts.
@@ -483,22 +483,25 @@ static int case_chain(val_ctx *c, val_row *r)
     return scene_case(r, "chain50", NULL, sets, 1, 0.5 * p.delta0, 1e-9, 1e-9, 1e-12, 1);
 }
 
-/* A 2,000-grain PCA aggregate of 0.6 um silica struck at 2 m/s by a
- * 100 um wall sphere 0.1 um away, every channel on (asperities at the
- * calibrated h): it forms contacts with an asperity loss, slips in every
- * mode, breaks contacts, and the wall works on it. */
+/* A 2,000-grain PCA aggregate of 0.6 um silica struck at 2 m/s by two
+ * 100 um wall spheres 0.1 um away on either side, every channel on
+ * (asperities at the calibrated h): it forms contacts with an asperity
+ * loss, slips in every mode, breaks contacts, and the walls work on it.
+ * The walls face each other so that two ranks, cutting the box (wall
+ * centres included) in the middle, share the grains and their contacts. */
 static const char agg_scene[] =
-    "description = \"2000-grain PCA aggregate struck by a wall sphere, every channel on\";\n"
+    "description = \"2000-grain PCA aggregate struck by two wall spheres, every channel on\";\n"
     "geometry = { kind = \"pca\"; n = 2000; radius = 0.6e-4; };\n"
     "channels = { asperity = { on = true; h = 3.3e-7; }; };\n"
-    "walls = ( { radius = 1e-2; at = \"-z\"; speed = 200.0; gap = 1e-5; } );\n"
+    "walls = ( { radius = 1e-2; at = \"-z\"; speed = 200.0; gap = 1e-5; },\n"
+    "          { radius = 1e-2; at = \"+z\"; speed = 200.0; gap = 1e-5; } );\n"
     "time = { duration = 3e-7; };\n"
     "output = { csv_interval = 3e-8; xyz_interval = 3e-7; };\n";
 
 static int case_aggregate(val_ctx *c, val_row *r)
 {
     (void)c;
-    if (!begin(r, "lammps-sand-aggregate", "2,000-grain PCA aggregate struck by a wall sphere, every channel on: "
+    if (!begin(r, "lammps-sand-aggregate", "2,000-grain PCA aggregate struck by two wall spheres, every channel on: "
                "largest position difference, sand-lammps on 1 (simulated) and 2 ranks (reference) against sand",
                "radius"))
         return 0;
