@@ -10,6 +10,11 @@ NAME=sand-lammps
 SL="$top_builddir/lammps/sand-lammps"
 [ -x "$SL" ] || { echo "1..0 # SKIP sand-lammps not built (configure's summary says why)"; exit 0; }
 MPIRUN=${MPIRUN:-mpirun}
+# Under the sanitizer build: OpenMPI and liblammps leak at exit (LeakSanitizer
+# counts ~3,300 allocations, none from sand's code, whose contact law
+# test-contact-api checks for leaks); every access is still checked.
+ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
+export ASAN_OPTIONS
 command -v "$MPIRUN" >/dev/null 2>&1 || { echo "1..0 # SKIP no $MPIRUN"; exit 0; }
 echo "1..9"
 set -- --set geometry.speed=40 --set geometry.impact=0.3e-4 --set channels.asperity.on=true \
