@@ -58,6 +58,37 @@ static inline void normal_losses(sand_sim *sim, const double fn_old[SAND_NCHANNE
     }
 }
 
+/* The force of contact c with a wall on the wall (f, and tj about its
+ * centre). */
+static void wall_apply(sand_sim *sim, const sim_contact *c, const sim_ceval *e)
+{
+    sand_wall *w = &sim->w[c->j];
+    for (int k = 0; k < 3; k++) { w->f[k] += e->f[k]; w->t[k] += e->tj[k]; }
+    if (w->is_plane) {
+        /* a plane's torque about its point x: f acts at the contact
+         * point x_i + (r_i - delta) n, on the plane */
+        const sand_grain *gi = &sim->g[c->i];
+        double arm[3], tmp[3];
+        for (int k = 0; k < 3; k++) arm[k] = gi->x[k] + (gi->r - c->pub.delta) * c->pub.n[k] - w->x[k];
+        sand_cross3(arm, e->f, tmp);
+        for (int k = 0; k < 3; k++) w->t[k] += tmp[k];
+    }
+}
+
+/* The force of contact c on its bodies at once (the one-thread path):
+ * f on j, -f on i, and the torques. */
+static void apply(sand_sim *sim, const sim_contact *c, const sim_ceval *e)
+{
+    sand_grain *gi = &sim->g[c->i];
+    for (int k = 0; k < 3; k++) { gi->f[k] -= e->f[k]; gi->t[k] += e->ti[k]; }
+    if (c->pub.j_is_wall) {
+        wall_apply(sim, c, e);
+    } else {
+        sand_grain *gj = &sim->g[c->j];
+        for (int k = 0; k < 3; k++) { gj->f[k] += e->f[k]; gj->t[k] += e->tj[k]; }
+    }
+}
+
 /* Each grain's contacts, in the contacts' order, and the wall contacts
  * (sim->gc_*: a counting sort over the contacts). */
 static int gather_lists(sand_sim *sim)
@@ -108,21 +139,7 @@ static int forces_gather(sand_sim *sim)
             }
         }
     }
-    for (size_t q = 0; q < sim->nwc; q++) {
-        const sim_contact *c = &sim->c[sim->wc_k[q]];
-        const sim_ceval *e = &ce[sim->wc_k[q]];
-        sand_wall *w = &sim->w[c->j];
-        for (int k = 0; k < 3; k++) { w->f[k] += e->f[k]; w->t[k] += e->tj[k]; }
-        if (w->is_plane) {
-            /* a plane's torque about its point x: f acts at the contact
-             * point x_i + (r_i - delta) n, on the plane */
-            const sand_grain *gi = &sim->g[c->i];
-            double arm[3], tmp[3];
-            for (int k = 0; k < 3; k++) arm[k] = gi->x[k] + (gi->r - c->pub.delta) * c->pub.n[k] - w->x[k];
-            sand_cross3(arm, e->f, tmp);
-            for (int k = 0; k < 3; k++) w->t[k] += tmp[k];
-        }
-    }
+    for (size_t q = 0; q < sim->nwc; q++) wall_apply(sim, &sim->c[sim->wc_k[q]], &ce[sim->wc_k[q]]);
     return SAND_OK;
 }
 
@@ -461,32 +478,65 @@ static void contact_eval(const sand_sim *sim, sim_contact *c, sim_ceval *e)
     }
 }
 
-int sand_contacts_update(sand_sim *sim)
+/* The serial part of contact k's evaluation e, in the contacts' order:
+ * broken (then *broke = 1: the last contact is now k), or its slips,
+ * losses and fix taken. */
+static int contact_settle(sand_sim *sim, size_t k, const sim_ceval *e, int *broke)
 {
     int rc;
+    *broke = e->broken;
+    if (e->broken) return contact_break(sim, k, e->delta, e->n);
+    sim_contact *c = &sim->c[k];
+    if (e->slipped && (rc = contact_take(sim, c, e))) return rc;
+    for (int m = 0; m < sim->n_dnorm; m++) sim->e.diss[sim->on_dnorm[m]] += e->loss[sim->on_dnorm[m]];
+    if (e->exact) {
+        sim_fix f = fix_of(c, e->sign);
+        f.dE = e->dE;
+        if ((rc = fix_push(sim, &f))) return rc;
+    }
+    return SAND_OK;
+}
+
+/* One thread: each contact evaluated, settled and its force applied in
+ * one pass (its record on the stack), as the threads' passes do it in
+ * the same order. */
+static int contacts_update_serial(sand_sim *sim)
+{
+    int rc, broke;
+    uint64_t taken = 0;
+    for (size_t k = 0; k < sim->nc;) {
+        sim_ceval e;
+        contact_eval(sim, &sim->c[k], &e);
+        if ((rc = contact_settle(sim, k, &e, &broke))) return rc;
+        if (broke) continue;   /* the last contact is now k, not yet evaluated */
+        apply(sim, &sim->c[k], &e);
+        taken++;
+        k++;
+    }
+    evals_count(sim, taken);
+    size_t old = sim->nc;
+    if ((rc = contacts_scan(sim, 0))) return rc;
+    for (size_t k = old; k < sim->nc; k++) apply(sim, &sim->c[k], &sim->ce[k]);   /* the new contacts */
+    return SAND_OK;
+}
+
+int sand_contacts_update(sand_sim *sim)
+{
+    int rc, broke;
     size_t nc = sim->nc;
     if (sand_grow((void **)&sim->ce, &sim->capce, nc + 1, sizeof *sim->ce)) return SAND_ENOMEM;
+    /* The records cost memory traffic that only threads repay. */
+    if (sim_threads(sim) <= 1 || nc < SIM_PARALLEL_MIN) return contacts_update_serial(sim);
     /* Existing contacts: each evaluated on its own, in parallel ... */
     SIM_PARALLEL_FOR(sim, nc)
     for (size_t k = 0; k < nc; k++) contact_eval(sim, &sim->c[k], &sim->ce[k]);
-    /* ... then, in their order, broken or taken: the losses, events and
+    /* ... then, in their order, broken or settled: the losses, events and
      * fixes in the order of a serial loop, whatever the threads. */
     uint64_t taken = 0;
     for (size_t k = 0; k < sim->nc;) {
-        sim_contact *c = &sim->c[k];
-        const sim_ceval *e = &sim->ce[k];
-        if (e->broken) {
-            if ((rc = contact_break(sim, k, e->delta, e->n))) return rc;
-            continue;   /* the last contact, evaluated, is now k */
-        }
+        if ((rc = contact_settle(sim, k, &sim->ce[k], &broke))) return rc;
+        if (broke) continue;   /* the last contact, evaluated, is now k */
         taken++;
-        if (e->slipped && (rc = contact_take(sim, c, e))) return rc;
-        for (int m = 0; m < sim->n_dnorm; m++) sim->e.diss[sim->on_dnorm[m]] += e->loss[sim->on_dnorm[m]];
-        if (e->exact) {
-            sim_fix f = fix_of(c, e->sign);
-            f.dE = e->dE;
-            if ((rc = fix_push(sim, &f))) return rc;
-        }
         k++;
     }
     evals_count(sim, taken);

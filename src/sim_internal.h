@@ -220,6 +220,7 @@ static inline int sim_threads(const sand_sim *sim) { return sim->nthreads; }
 #define SIM_PARALLEL_FOR(sim, count) \
     SIM_PRAGMA(omp parallel for schedule(static) num_threads(sim_threads(sim)) if ((count) >= SIM_PARALLEL_MIN))
 #else
+static inline int sim_threads(const sand_sim *sim) { (void)sim; return 1; }
 #define SIM_PARALLEL_FOR(sim, count)
 #endif
 
