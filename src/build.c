@@ -144,7 +144,7 @@ int sand_build_ccp(sand_grains *g, const sand_material *m, double r,
     sand_grains_free(g);
     if (nx < 1 || ny < 1 || nz < 1)
         return sand_error(SAND_EINVAL, "ccp: cells per side must be >= 1");
-    double delta0;
+    double delta0 = 0.0;   /* set by sand_build_delta0; initialised for -O3 (-Wmaybe-uninitialized) */
     int rc = sand_build_delta0(m, r, r, &delta0);
     if (rc)
         return rc;
