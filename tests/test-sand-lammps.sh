@@ -10,9 +10,9 @@ NAME=sand-lammps
 SL="$top_builddir/lammps/sand-lammps"
 [ -x "$SL" ] || { echo "1..0 # SKIP sand-lammps not built (configure's summary says why)"; exit 0; }
 MPIRUN=${MPIRUN:-mpirun}
-# Under the sanitizer build: OpenMPI and liblammps leak at exit (LeakSanitizer
-# counts ~3,300 allocations, none from sand's code, whose contact law
-# test-contact-api checks for leaks); every access is still checked.
+# Under --enable-sanitize: OpenMPI, hwloc and liblammps leave allocations at
+# exit (LeakSanitizer counts 33, none in sand's code; test-contact-api
+# checks the law's own); ASan's other checks stay on.
 ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
 export ASAN_OPTIONS
 command -v "$MPIRUN" >/dev/null 2>&1 || { echo "1..0 # SKIP no $MPIRUN"; exit 0; }
