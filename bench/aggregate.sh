@@ -8,7 +8,10 @@
 # runs each and the ratio, measured side by side in this one run (runs
 # alternate, so a busy machine slows both sides alike). Then the cost's
 # growth with N (PCA, one thread) and the peak memory per grain.
-# Writes $top_builddir/results/bench.csv (whole or not at all).
+# Writes $top_builddir/results/bench.csv (whole or not at all). On a
+# machine busy with other work, threads (and MPI ranks) that spin while
+# they wait for each other run many times slower than one (bench/PROFILE.md);
+# OMP_WAIT_POLICY=passive in the environment is passed on to sand.
 # Environment: top_builddir, top_srcdir, LMP (default: lmp on PATH), MPIRUN
 # (default: mpirun on PATH), BENCH_RUNS (default 3), BENCH_SIZES (default
 # "2000 20000"), BENCH_KINDS (default "pca sc"), BENCH_THREADS (default
