@@ -32,11 +32,15 @@ static int response_step(const sand_sim *sim, const sand_event *ev, void *ctx)
     sand_response *r = ctx;
     double t = sand_sim_time(sim), h = t - r->t_prev;
     r->t_prev = t;
+    double L[3];
+    unsigned per = sand_sim_periodic(sim, L, NULL);
     for (size_t q = 0; q < r->nwait;) {
         size_t i = r->wait[q];
         const double *x = sand_sim_grain(sim, i)->x;
         const double *b = r->o.baseline ? sand_sim_grain(r->o.baseline, i)->x : r->x0[i];
         double d[3] = {x[0] - b[0], x[1] - b[1], x[2] - b[2]};
+        for (int k = 0; k < 3; k++)   /* a periodic axis: the displacement's minimum image */
+            if (per >> k & 1) d[k] -= L[k] * nearbyint(d[k] / L[k]);
         double u = sqrt(dot3(d, d)), up = r->u_prev[i];
         for (int k = 0; k < SAND_RESPONSE_NTHR; k++) {
             double thr = r->o.threshold * sand_response_factors[k];

@@ -550,6 +550,20 @@ int sand_sim_set_energy_check(sand_sim *sim, double tol, uint64_t check_every);
  * The results are bit for bit the same for any count: each contact is
  * evaluated on its own and every sum is taken in the contacts' order. */
 int sand_sim_set_threads(sand_sim *sim, int threads);
+/* Periodic boundaries on the axes of `axes` (bit 0: x, 1: y, 2: z; 0:
+ * none, the default): on each, the box [origin, origin + length) repeats
+ * with period length (other axes' entries are ignored). Pairs and
+ * contacts take the minimum image; a grain leaving one side re-enters on
+ * the other (its position is put back into the box at each rebuild of
+ * the neighbour lists, so between rebuilds it lies at most half the
+ * neighbour skin outside). Refused at prepare: a length below twice the
+ * longest cutoff (2 (2 r_max + skin)), a grain outside the box, a plane
+ * whose normal has a part along a periodic axis, a wall sphere. Before
+ * the first step. */
+int sand_sim_set_periodic(sand_sim *sim, unsigned axes, const double length[3], const double origin[3]);
+/* The periodic axes (bits), and each axis' length and lower end (when
+ * length, origin are not NULL; 0 on the other axes). */
+unsigned sand_sim_periodic(const sand_sim *sim, double length[3], double origin[3]);
 
 /* Observers of events; mask of (1u << kind) bits. */
 int sand_sim_add_observer(sand_sim *sim, unsigned mask, sand_observer_fn fn, void *ctx);

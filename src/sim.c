@@ -314,6 +314,36 @@ int sand_sim_set_threads(sand_sim *s, int threads)
     return SAND_OK;
 }
 
+int sand_sim_set_periodic(sand_sim *s, unsigned axes, const double length[3], const double origin[3])
+{
+    int rc;
+    if ((rc = not_prepared(s, "periodic box"))) return rc;
+    if (axes > 7) return sand_error(SAND_EINVAL, "periodic box: axes must be bits of x, y, z (0-7; got %u)", axes);
+    static const char name[] = "xyz";
+    for (int k = 0; k < 3; k++) {
+        if (!(axes >> k & 1)) continue;
+        if (!length || !(length[k] > 0 && isfinite(length[k])))
+            return sand_error(SAND_EINVAL, "periodic box: the %c length must be > 0 and finite (got %g)", name[k],
+                              length ? length[k] : NAN);
+        if (!origin || !isfinite(origin[k]))
+            return sand_error(SAND_EINVAL, "periodic box: the %c origin must be finite (got %g)", name[k],
+                              origin ? origin[k] : NAN);
+    }
+    s->periodic = axes;
+    for (int k = 0; k < 3; k++) {
+        s->box_L[k] = axes >> k & 1 ? length[k] : 0;
+        s->box_lo[k] = axes >> k & 1 ? origin[k] : 0;
+    }
+    return SAND_OK;
+}
+
+unsigned sand_sim_periodic(const sand_sim *s, double length[3], double origin[3])
+{
+    if (length) memcpy(length, s->box_L, sizeof s->box_L);
+    if (origin) memcpy(origin, s->box_lo, sizeof s->box_lo);
+    return s->periodic;
+}
+
 int sand_sim_add_observer(sand_sim *s, unsigned mask, sand_observer_fn fn, void *ctx)
 {
     if (!fn) return sand_error(SAND_EINVAL, "observer: no function");

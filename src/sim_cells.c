@@ -41,20 +41,25 @@ static inline uint64_t spread3(uint64_t x)
  * position is safe: the quotient is converted only below CELL_MAX). A
  * cell's key is its Morton code, which also orders the grains. */
 #define CELL_MAX ((uint64_t)0x1fffff)
-static inline uint64_t cell_coord(double x, double lo, double h)
+static inline uint64_t cell_coord(double x, double lo, double h, uint64_t top)
 {
     double u = (x - lo) / h;
-    return u < (double)CELL_MAX ? (uint64_t)u : CELL_MAX;
+    return u < (double)top ? (uint64_t)u : top;
 }
+
+/* The grid: each axis' lower end, cell width and last cell. A periodic
+ * axis has a whole number of cells across the box, the last one `top`
+ * (a point at the box's upper end by round-off shares it). */
+typedef struct cell_grid { double lo[3], h[3]; uint64_t top[3]; } cell_grid;
 
 static inline uint64_t cell_key(const uint64_t c3[3])
 {
     return spread3(c3[0]) | spread3(c3[1]) << 1 | spread3(c3[2]) << 2;
 }
 
-static inline void cell_of_point(const double x[3], const double lo[3], double h, uint64_t c3[3])
+static inline void cell_of_point(const double x[3], const cell_grid *cg, uint64_t c3[3])
 {
-    for (int k = 0; k < 3; k++) c3[k] = cell_coord(x[k], lo[k], h);
+    for (int k = 0; k < 3; k++) c3[k] = cell_coord(x[k], cg->lo[k], cg->h[k], cg->top[k]);
 }
 
 /* The bucket of a cell in a table of 2^bits (Fibonacci hashing). */
@@ -76,7 +81,7 @@ static int key_cmp(const void *a, const void *b)
  * force loop walks memory almost in sequence (25-30 % at 20,000 grains).
  * Only internal arrays move: the user's indices stay (sim->id, slot), and
  * contacts keep their orientation. Called before the lists are built. */
-static int grains_reorder(sand_sim *sim, const double lo[3], double h)
+static int grains_reorder(sand_sim *sim, const cell_grid *cg)
 {
     size_t n = sim->n, nc = sim->nc;
     size_t need = n > nc ? n : nc;
@@ -95,7 +100,7 @@ static int grains_reorder(sand_sim *sim, const double lo[3], double h)
     int sorted = 1;
     for (size_t i = 0; i < n; i++) {
         uint64_t c3[3];
-        cell_of_point(sim->g[i].x, lo, h, c3);
+        cell_of_point(sim->g[i].x, cg, c3);
         key[2 * i] = cell_key(c3);
         key[2 * i + 1] = i;
         if (i > 0 && key[2 * i] < key[2 * i - 2]) sorted = 0;
@@ -184,11 +189,36 @@ static int initial_overlap(const sand_sim *sim, size_t i, size_t j, int wall, do
     return sand_impact_initial(sim, pc, i, j, wall, delta);
 }
 
+/* Periodic axes: each grain back into the box [lo, lo + L) at every
+ * build (as LAMMPS remaps atoms only when it rebuilds its lists): between
+ * builds a grain lies at most skin/2 outside, the displacement since the
+ * build, which decides the next one, never jumps by a box length, and the
+ * contacts, on the minimum image, do not see the jump. A contact with a
+ * plane (lying along the periodic axes) moves its point sw fixed in the
+ * plane with its grain. */
+static void periodic_wrap(sand_sim *sim)
+{
+    for (int k = 0; k < 3; k++) {
+        if (!(sim->periodic >> k & 1)) continue;
+        double lo = sim->box_lo[k], L = sim->box_L[k];
+        for (size_t q = 0; q < sim->nc; q++) {
+            sim_contact *c = &sim->c[q];
+            double x = sim->g[c->i].x[k];
+            if (sim_plane_of(sim, c) && !(x >= lo && x < lo + L)) c->sw[k] -= L * floor((x - lo) / L);
+        }
+        for (size_t i = 0; i < sim->n; i++) {
+            double *x = &sim->g[i].x[k];
+            if (!(*x >= lo && *x < lo + L)) *x -= L * floor((*x - lo) / L);
+        }
+    }
+}
+
 int sand_cells_build(sand_sim *sim)
 {
     size_t n = sim->n;
     int rc;
     sim->counts.neighbor_builds++;
+    if (sim->periodic) periodic_wrap(sim);
     double rmax = 0, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t i = 0; i < n; i++) {
         const sand_grain *g = &sim->g[i];
@@ -229,7 +259,20 @@ int sand_cells_build(sand_sim *sim)
         r_cells = next;
     }
     double h = 2.0 * r_cells + sim->skin;
-    if ((rc = grains_reorder(sim, lo, h))) return rc;
+    cell_grid cg;
+    for (int k = 0; k < 3; k++) {
+        cg.lo[k] = lo[k];
+        cg.h[k] = h;
+        cg.top[k] = CELL_MAX;
+        if (sim->periodic >> k & 1) {
+            /* at least 2 cells: the box is at least twice the cutoff (prepare) */
+            double m = fmin(floor(sim->box_L[k] / h), (double)CELL_MAX + 1);
+            cg.lo[k] = sim->box_lo[k];
+            cg.h[k] = sim->box_L[k] / m;
+            cg.top[k] = (uint64_t)m - 1;
+        }
+    }
+    if ((rc = grains_reorder(sim, &cg))) return rc;
     /* The occupied cells in a table of at least 2n buckets. */
     int bits = 6;
     while (bits < 62 && ((size_t)1 << bits) < 2 * n) bits++;
@@ -248,7 +291,7 @@ int sand_cells_build(sand_sim *sim)
     for (size_t i = n; i-- > 0;) {
         if (sim->g[i].r > r_cells) continue;
         uint64_t c3[3];
-        cell_of_point(sim->g[i].x, lo, h, c3);
+        cell_of_point(sim->g[i].x, &cg, c3);
         cell_of[i] = cell_key(c3);
         size_t c = cell_bucket(cell_of[i], bits);
         sim->cell_next[i] = sim->cell_head[c];
@@ -263,6 +306,9 @@ int sand_cells_build(sand_sim *sim)
     do {                                                                                                 \
         const sand_grain *gj = &sim->g[J];                                                               \
         double d0 = gj->x[0] - gi->x[0], d1 = gj->x[1] - gi->x[1], d2 = gj->x[2] - gi->x[2];             \
+        if (sim->periodic) {                                                                             \
+            d0 = sim_image(sim, 0, d0); d1 = sim_image(sim, 1, d1); d2 = sim_image(sim, 2, d2);           \
+        }                                                                                                \
         double cut = gi->r + gj->r + sim->skin, d2s = d0 * d0 + d1 * d1 + d2 * d2;                       \
         tests++;                                                                                         \
         if (d2s > cut * cut) break;                                                                      \
@@ -280,13 +326,28 @@ int sand_cells_build(sand_sim *sim)
             continue;
         }
         uint64_t c0[3];
-        cell_of_point(gi->x, lo, h, c0);
-        for (int dz = -1; dz <= 1; dz++)
-            for (int dy = -1; dy <= 1; dy++)
-                for (int dx = -1; dx <= 1; dx++) {
-                    uint64_t c3[3] = {c0[0] + (uint64_t)(int64_t)dx, c0[1] + (uint64_t)(int64_t)dy,
-                                      c0[2] + (uint64_t)(int64_t)dz};
-                    if (c3[0] > CELL_MAX || c3[1] > CELL_MAX || c3[2] > CELL_MAX) continue; /* off the grid */
+        cell_of_point(gi->x, &cg, c0);
+        /* The cells around along each axis, in the order -1, 0, +1: off
+         * the grid left out; a periodic axis wraps, each cell once (two
+         * cells across: -1 and +1 are the same one). */
+        uint64_t around[3][3];
+        int na[3];
+        for (int k = 0; k < 3; k++) {
+            na[k] = 0;
+            for (int d = -1; d <= 1; d++) {
+                uint64_t c = c0[k] + (uint64_t)(int64_t)d;
+                if (sim->periodic >> k & 1) {
+                    c = d < 0 && c0[k] == 0 ? cg.top[k] : c > cg.top[k] ? 0 : c;
+                    if (d > 0 && na[k] == 2 && c == around[k][0]) continue;
+                } else if (c > CELL_MAX)
+                    continue;   /* off the grid */
+                around[k][na[k]++] = c;
+            }
+        }
+        for (int az = 0; az < na[2]; az++)
+            for (int ay = 0; ay < na[1]; ay++)
+                for (int ax = 0; ax < na[0]; ax++) {
+                    uint64_t c3[3] = {around[0][ax], around[1][ay], around[2][az]};
                     uint64_t key = cell_key(c3);
                     for (size_t j = sim->cell_head[cell_bucket(key, bits)]; j != NONE; j = sim->cell_next[j]) {
                         if (j <= i || cell_of[j] != key) continue;   /* another cell in the bucket */

@@ -142,6 +142,8 @@ static inline double pair_geometry(const sand_sim *sim, size_t i, size_t j, int 
     }
     double rj = wall ? sim->w[j].r : sim->g[j].r;
     double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+    if (sim->periodic)   /* the minimum image (a wall sphere is refused then) */
+        for (int k = 0; k < 3; k++) d[k] = sim_image(sim, k, d[k]);
     double l = sqrt(sand_dot3(d, d));
     *L = l;
     double s = l > 0 ? 1.0 / l : 0.0;
@@ -279,6 +281,8 @@ static int contact_form(sand_sim *sim, size_t i, size_t j, int wall, long nb,
     double rj = wall ? sim->w[j].r : sim->g[j].r;
     double d0[3];
     for (int k = 0; k < 3; k++) d0[k] = (xj[k] - dt * vj[k]) - (xi[k] - dt * vi[k]);
+    if (sim->periodic && !wall)   /* the minimum image, as in pair_geometry */
+        for (int k = 0; k < 3; k++) d0[k] = sim_image(sim, k, d0[k]);
     double delta_prev = wall && sim->w[j].is_plane
         ? sim->g[i].r + sand_dot3(d0, sim->w[j].normal)   /* r_i - height before the drift */
         : sim->g[i].r + rj - sqrt(sand_dot3(d0, d0));

@@ -18,6 +18,7 @@
 #ifndef SAND_SIM_INTERNAL_H
 #define SAND_SIM_INTERNAL_H
 
+#include <math.h>
 #include "internal.h"
 #include "sand.h"
 
@@ -130,6 +131,10 @@ struct sand_sim {
     int allow_coarse;    /* accept steps coarser than the integrator's floor */
     double energy_tol;
     uint64_t check_every;
+    /* periodic box (sand_sim_set_periodic): the axes (bits 0-2), each
+     * one's length and lower end; 0: none */
+    unsigned periodic;
+    double box_L[3], box_lo[3];
     /* the channel table (sim_channels.c), and the enabled channels by what
      * they do (set by prepare) */
     const struct sim_channel *rows[SAND_NCHANNELS];
@@ -222,6 +227,14 @@ static inline int sim_threads(const sand_sim *sim) { return sim->nthreads; }
 #else
 #define SIM_PARALLEL_FOR(sim, count)
 #endif
+
+/* The minimum image of a separation d along axis k: on a periodic axis
+ * the nearest of d + m L (the box is at least twice the longest cutoff,
+ * so a pair in reach has one image in reach). */
+static inline double sim_image(const sand_sim *sim, int k, double d)
+{
+    return sim->periodic >> k & 1 ? d - sim->box_L[k] * nearbyint(d / sim->box_L[k]) : d;
+}
 
 /* The two bodies of a contact: j is a wall when `wall`. */
 static inline const double *sim_vel_j(const sand_sim *sim, size_t j, int wall)

@@ -98,6 +98,40 @@ static int pairs_prepare(sand_sim *s)
     return SAND_OK;
 }
 
+/* A periodic box the search and the contacts can keep (sand_sim_set_periodic):
+ * each pair in reach has one image in reach when the box is at least twice
+ * the longest cutoff; the grains start inside; walls do not repeat, so a
+ * plane lies along the periodic axes and a wall sphere is refused. */
+static int periodic_check(const sand_sim *s)
+{
+    if (!s->periodic) return SAND_OK;
+    static const char name[] = "xyz";
+    double rmax = 0;
+    for (size_t i = 0; i < s->n; i++) rmax = fmax(rmax, s->g[i].r);
+    double cut = 2.0 * rmax + s->skin;
+    for (int k = 0; k < 3; k++) {
+        if (!(s->periodic >> k & 1)) continue;
+        if (!(s->box_L[k] >= 2.0 * cut))
+            return sand_error(SAND_EINVAL, "periodic box: the %c length %g cm is below twice the longest cutoff, "
+                              "2 (2 r_max + skin) = %g cm", name[k], s->box_L[k], 2.0 * cut);
+        for (size_t i = 0; i < s->n; i++) {
+            double x = s->g[i].x[k], lo = s->box_lo[k];
+            if (!(x >= lo && x < lo + s->box_L[k]))
+                return sand_error(SAND_EINVAL, "periodic box: grain %zu lies outside the box on %c (%c = %g cm, "
+                                  "box [%g, %g) cm)", s->id[i], name[k], name[k], x, lo, lo + s->box_L[k]);
+        }
+        for (size_t w = 0; w < s->nw; w++) {
+            if (!s->w[w].is_plane)
+                return sand_error(SAND_EINVAL, "periodic box: wall %zu is a sphere, which does not repeat "
+                                  "with the box (use a plane, or no periodic axis)", w);
+            if (s->w[w].normal[k] != 0)
+                return sand_error(SAND_EINVAL, "periodic box: wall %zu faces along the periodic axis %c "
+                                  "(a plane's normal must lie along non-periodic axes)", w, name[k]);
+        }
+    }
+    return SAND_OK;
+}
+
 int sand_sim_prepare(sand_sim *s)
 {
     if (s->prepared) return SAND_OK;
@@ -115,6 +149,7 @@ int sand_sim_prepare(sand_sim *s)
     /* Skin of the neighbour list: a tenth of the smallest radius, and
      * well beyond the breaking distance so live contacts stay listed. */
     s->skin = fmax(0.1 * (isfinite(rmin) ? rmin : 0.0), 4.0 * dcmax);
+    if ((rc = periodic_check(s))) return rc;
     s->nb_start = calloc(s->n + 1, sizeof *s->nb_start);
     s->wnb_start = calloc(s->nw + 1, sizeof *s->wnb_start);
     s->x_built = calloc(s->n + 1, sizeof *s->x_built);

@@ -6,9 +6,9 @@
  * the last build that decide the next rebuild), so that the steps after a
  * restore are those the run would have taken. Derived at prepare and
  * checked equal rather than read: the pair table, the time step, the
- * neighbour skin. Scratch (the spatial sort, the cell grid, the turn of
- * each grain over a drift) and the step's queues (fixes, events: empty
- * between steps) are not state. The engine draws no random numbers. */
+ * neighbour skin; the periodic box, a setting. Scratch (the spatial sort,
+ * the cell grid, the turn of each grain over a drift) and the step's
+ * queues (fixes, events: empty between steps) are not state. The engine draws no random numbers. */
 #include "config.h"
 #include <stdlib.h>
 #include <string.h>
@@ -36,7 +36,10 @@ int sand_sim_state_io(sand_sim *s, sand_ckpt *k)
         (rc = sand_ckpt_same(k, "radii", s->type_r, sizeof *s->type_r, (size_t)s->ntypes, "the grain radii")) ||
         (rc = sand_ckpt_same(k, "dt", &s->dt, sizeof s->dt, 1, "the time step")) ||
         (rc = sand_ckpt_same(k, "skin", &s->skin, sizeof s->skin, 1, "the neighbour skin")) ||
-        (rc = sand_ckpt_same(k, "observers", &s->nobs, sizeof s->nobs, 1, "the observers")))
+        (rc = sand_ckpt_same(k, "periodic", &s->periodic, sizeof s->periodic, 1, "the periodic axes")) ||
+        (rc = sand_ckpt_same(k, "box_length", s->box_L, sizeof *s->box_L, 3, "the periodic box's lengths")) ||
+        (rc = sand_ckpt_same(k, "box_origin", s->box_lo, sizeof *s->box_lo, 3, "the periodic box's origin")) ||
+(rc = sand_ckpt_same(k, "observers", &s->nobs, sizeof s->nobs, 1, "the observers")))
         return rc;
     size_t n = s->n, nw = s->nw;
     /* Grains, walls (a driven wall's mass, axis, force and travel with

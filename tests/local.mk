@@ -45,6 +45,10 @@ tests_test_sim_channels_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-sim-channels
 tests_test_sim_cells_LDADD = $(TAP_LDADD)
 TESTS += tests/test-sim-cells
+# Periodic boundaries (issue 14).
+check_PROGRAMS += tests/test-periodic
+tests_test_periodic_LDADD = $(TAP_LDADD)
+TESTS += tests/test-periodic
 # Threads: the same bytes for any thread count (issue 12).
 TESTS += tests/test-threads.sh
 EXTRA_DIST += tests/test-threads.sh
