@@ -980,6 +980,11 @@ typedef struct sand_scene {
     int n_walls;
     sand_scene_wall walls[SAND_SCENE_MAX_WALLS];
     struct {
+        unsigned periodic;     /* axes that repeat: bits 0, 1, 2 for x, y, z */
+        double length[3];      /* [cm] on each periodic axis (0: not given) */
+        double origin[3];      /* [cm] the box's lower corner */
+    } box;
+    struct {
         int normal, roll, slide, twist, asperity, damping;
         double h_asp;          /* asperity: deformed volume per area [cm] */
         double yield;          /* asperity: yield strength [dyn/cm^2] */

@@ -528,6 +528,33 @@ static int resolve_walls(reader *r, sand_scene *sc)
     return SAND_OK;
 }
 
+/* The periodic box: a length on each periodic axis and only there (an
+ * origin elsewhere is unused: the printer writes every one); walls
+ * (planes) only along the other axes. */
+static int resolve_box(reader *r, sand_scene *sc)
+{
+    static const char *const len[3] = {"box.length_x", "box.length_y", "box.length_z"};
+    for (int k = 0; k < 3; k++) {
+        int per = sc->box.periodic >> k & 1;
+        if (per && !(sc->box.length[k] > 0))
+            return bad_field(r, given(r, "box.periodic") ? "box.periodic" : len[k],
+                             "%c is periodic: expected box.%s > 0 cm too", "xyz"[k], len[k] + 4);
+        if (!per && given(r, len[k]))
+            return bad_field(r, len[k], "expected it only on a periodic axis: add \"%c\" to box.periodic", "xyz"[k]);
+    }
+    for (int k = 0; k < sc->n_walls && sc->box.periodic; k++) {
+        const sand_scene_wall *W = &sc->walls[k];
+        if (!isinf(W->radius))
+            return bad(r, wall_setting(r, k, "radius"), NULL,
+                       "a wall sphere does not repeat with the periodic box: expected \"flat\" (a plane)");
+        if (sc->box.periodic >> W->axis & 1)
+            return bad(r, wall_setting(r, k, "at"), NULL,
+                       "the wall faces along %c, a periodic axis (box.periodic): expected a wall on another axis",
+                       "xyz"[W->axis]);
+    }
+    return SAND_OK;
+}
+
 static int resolve_output(reader *r, sand_scene *sc)
 {
     static const char *const walls[] = {"observers", "walls"};
@@ -566,6 +593,7 @@ static int scene_from_config(reader *r, config_t *cfg, sand_scene *sc)
     if (!rc) rc = resolve_geometry(r, sc);
     if (!rc) rc = resolve_channels(r, sc);
     if (!rc) rc = resolve_walls(r, sc);
+    if (!rc) rc = resolve_box(r, sc);
     if (!rc) rc = resolve_output(r, sc);
     free(r->seen);
     r->seen = NULL;

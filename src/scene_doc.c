@@ -161,6 +161,7 @@ int sand_scene_fields_print(FILE *fp)
     names_table(fp, &sand_scene_wall_at);
     names_table(fp, &sand_scene_integrators);
     names_table(fp, &sand_scene_observers);
+    names_table(fp, &sand_scene_axes);
     names_table(fp, &sand_scene_event_kinds);
     fputs("\n### material presets (material.preset)\n\n"
           "| name | E [dyn/cm^2] | nu | gamma [erg/cm^2] | rho [g/cm^3] | xi_crit [cm] | yield [dyn/cm^2] |\n"

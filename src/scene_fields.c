@@ -50,6 +50,11 @@ static const scene_name observers[] = {
 };
 const scene_names sand_scene_observers = NAMES("observers", observers);
 
+static const scene_name axes[] = {
+    {1, "x", "the x axis"}, {2, "y", "the y axis"}, {4, "z", "the z axis"},
+};
+const scene_names sand_scene_axes = NAMES("axes (box.periodic)", axes);
+
 /* The logged event kinds (all but the sample, which is last): their
  * names are the engine's (made, broken, and each channel's events). */
 _Static_assert(SAND_EV_SAMPLE == SAND_EV_NKINDS - 1, "the sample kind is last");
@@ -210,6 +215,28 @@ const scene_field sand_scene_fields[] = {
      .doc = "0: kinematic (the speed kept); > 0: driven, integrated with the grains along its axis"},
     {.path = "walls[].force", .type = SF_DOUBLE, WALL_AT(double, force), .unit = "dyn", .lo = -1e6, .hi = 1e6,
      .def = 0, .doc = "a driven wall: constant applied force towards the grains (needs mass > 0)"},
+
+    /* A periodic box (sand_sim_set_periodic): pairs and contacts take the
+     * minimum image on its axes, grains leaving one side re-enter on the
+     * other. 10 cm: the grains' own bound. */
+    {.path = "box", .type = SF_GROUP, .doc = "a periodic box: the axes that repeat, their lengths and lower corner"},
+    {.path = "box.periodic", .type = SF_MASK, AT(unsigned, box.periodic), .names = &sand_scene_axes, .def = 0,
+     .doc = "the periodic axes (none: no box); walls only along the others, planes only"},
+    {.path = "box.length_x", .type = SF_DOUBLE, AT(double, box.length[0]), .unit = "cm", .lo = 0, .hi = 10,
+     .ends = "(]", .flags = SF_ZERO_UNSET, .def = 0, .sdef = "none",
+     .doc = "the box's length along x (needed when x is periodic; at least 2 (2 r_max + skin))"},
+    {.path = "box.length_y", .type = SF_DOUBLE, AT(double, box.length[1]), .unit = "cm", .lo = 0, .hi = 10,
+     .ends = "(]", .flags = SF_ZERO_UNSET, .def = 0, .sdef = "none",
+     .doc = "the box's length along y (needed when y is periodic; at least 2 (2 r_max + skin))"},
+    {.path = "box.length_z", .type = SF_DOUBLE, AT(double, box.length[2]), .unit = "cm", .lo = 0, .hi = 10,
+     .ends = "(]", .flags = SF_ZERO_UNSET, .def = 0, .sdef = "none",
+     .doc = "the box's length along z (needed when z is periodic; at least 2 (2 r_max + skin))"},
+    {.path = "box.origin_x", .type = SF_DOUBLE, AT(double, box.origin[0]), .unit = "cm", .lo = -10, .hi = 10,
+     .def = 0, .doc = "the box's lower end along x (x periodic): every grain starts in [origin, origin + length)"},
+    {.path = "box.origin_y", .type = SF_DOUBLE, AT(double, box.origin[1]), .unit = "cm", .lo = -10, .hi = 10,
+     .def = 0, .doc = "the box's lower end along y (y periodic): every grain starts in [origin, origin + length)"},
+    {.path = "box.origin_z", .type = SF_DOUBLE, AT(double, box.origin[2]), .unit = "cm", .lo = -10, .hi = 10,
+     .def = 0, .doc = "the box's lower end along z (z periodic): every grain starts in [origin, origin + length)"},
 
     /* The channels: the engine's table (sand_channel) gives each switch,
      * group and parameter its doc, and each parameter its unit, range and

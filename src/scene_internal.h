@@ -30,6 +30,7 @@ SAND_INTERNAL extern const scene_names sand_scene_kinds;       /* sand_geometry_
 SAND_INTERNAL extern const scene_names sand_scene_integrators; /* sand_integrator */
 SAND_INTERNAL extern const scene_names sand_scene_wall_at;     /* 2 axis + (side > 0) */
 SAND_INTERNAL extern const scene_names sand_scene_observers;   /* SAND_OBS_* bits */
+SAND_INTERNAL extern const scene_names sand_scene_axes;        /* bits 1, 2, 4: x, y, z */
 SAND_INTERNAL extern const scene_names sand_scene_event_kinds; /* bits 1u << SAND_EV_*, the logged kinds */
 
 /* Name k of t (0 <= k < t->n). */

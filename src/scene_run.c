@@ -124,8 +124,25 @@ int sand_scene_apply_settings(const sand_scene *s, sand_sim *sim)
         (rc = sand_sim_set_steps_per_period(sim, s->time.steps_per_period)) ||
         (rc = sand_sim_set_allow_coarse(sim, s->time.allow_coarse)) ||
         (rc = sand_sim_set_threads(sim, (int)s->time.threads)) ||
-        (s->time.dt > 0 && (rc = sand_sim_set_dt(sim, s->time.dt))))
+        (s->time.dt > 0 && (rc = sand_sim_set_dt(sim, s->time.dt))) ||
+        (s->box.periodic && (rc = sand_sim_set_periodic(sim, s->box.periodic, s->box.length, s->box.origin))))
         return rc;
+    return SAND_OK;
+}
+
+/* The grains start inside the periodic box (the engine refuses them
+ * too, without the scene's field names). */
+static int scene_box_check(const sand_scene *s, const sand_grains *g)
+{
+    for (int k = 0; k < 3; k++) {
+        if (!(s->box.periodic >> k & 1)) continue;
+        double lo = s->box.origin[k], hi = lo + s->box.length[k];
+        for (size_t i = 0; i < g->n; i++)
+            if (!(g->x[i][k] >= lo && g->x[i][k] < hi))
+                return sand_error(SAND_EINVAL, "%s: field 'box.origin_%c': grain %zu at %c = %g cm lies outside "
+                                  "the box [%g, %g) cm: expected box.origin_%c and box.length_%c around every grain",
+                                  s->source, "xyz"[k], i, "xyz"[k], g->x[i][k], lo, hi, "xyz"[k], "xyz"[k]);
+    }
     return SAND_OK;
 }
 
@@ -137,7 +154,9 @@ int sand_scene_build(const sand_scene *s, sand_sim **out)
     double (*vel)[3], (*omega)[3];
     int rc = scene_grains(s, &g, &vel, &omega);
     if (rc) return rc;
-    sand_sim *sim = sand_sim_alloc(&s->mat);
+    sand_sim *sim = NULL;
+    if ((rc = scene_box_check(s, &g))) goto out;
+    sim = sand_sim_alloc(&s->mat);
     if (!sim) {
         rc = SAND_ENOMEM;
         goto out;

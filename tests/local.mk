@@ -48,6 +48,7 @@ TESTS += tests/test-sim-cells
 # Periodic boundaries (issue 14).
 check_PROGRAMS += tests/test-periodic
 tests_test_periodic_LDADD = $(TAP_LDADD)
+tests_test_periodic_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-periodic
 # Threads: the same bytes for any thread count (issue 12).
 TESTS += tests/test-threads.sh

@@ -16,6 +16,7 @@
 #include <string.h>
 #include "sand.h"
 #include "sim_internal.h"
+#include "checkpoint.h"
 #include "tap.h"
 #include "must.h"
 
@@ -138,7 +139,7 @@ static void momentum(const sand_sim *s, double P[3], double *scale)
 /* Two PCA aggregates of n grains each, B at offset from A, moving at +v
  * and -v along x (and both at vy along y); periodic on x, y (box L, lower
  * corner lo) or not. */
-static void collide_run(int periodic, const double L[3], const double lo[3], run_out *out)
+static sand_sim *collide_sim(int periodic, const double L[3], const double lo[3])
 {
     enum { NA = 24 };
     sand_grains a, b;
@@ -171,6 +172,12 @@ static void collide_run(int periodic, const double L[3], const double lo[3], run
     sand_grains_free(&a);
     sand_grains_free(&b);
     MUST(sand_sim_prepare(s));
+    return s;
+}
+
+static void collide_run(int periodic, const double L[3], const double lo[3], run_out *out)
+{
+    sand_sim *s = collide_sim(periodic, L, lo);
     momentum(s, out->P0, &out->Pscale);
     MUST(sand_sim_run(s, 3e-6));
     momentum(s, out->P, NULL);
@@ -183,11 +190,13 @@ static void collide_run(int periodic, const double L[3], const double lo[3], run
     sand_sim_free(s);
 }
 
+/* wide enough that an aggregate (24 grains span ~15 r) never meets
+ * its own image */
+static const double collide_L[3] = {60 * 0.6e-4, 30 * 0.6e-4, 0}, collide_lo[3] = {-3 * 0.6e-4, 2 * 0.6e-4, 0};
+
 static void collide_test(void)
 {
-    /* wide enough that an aggregate (24 grains span ~15 r) never meets
-     * its own image */
-    double L[3] = {60 * r, 30 * r, 0}, lo[3] = {-3 * r, 2 * r, 0};
+    const double *L = collide_L, *lo = collide_lo;
     run_out per, free_;
     collide_run(0, L, lo, &free_);
     collide_run(1, L, lo, &per);
@@ -535,6 +544,49 @@ static void crystal_test(void)
 }
 
 /* ------------------------------------------------------------------ */
+/* A checkpoint mid-collision, grains wrapping before and after it.     */
+
+static void checkpoint_test(void)
+{
+    const char *tmp = "test-periodic.ckpt.tmp", *path = "test-periodic.ckpt";
+    sand_sim *a = collide_sim(1, collide_L, collide_lo);
+    MUST(sand_sim_run(a, 1.5e-6));
+    sand_ckpt k;
+    MUST(sand_ckpt_create(&k, tmp, "periodic"));
+    int rc = sand_sim_state_io(a, &k);
+    if (rc) sand_ckpt_close(&k);
+    else rc = sand_ckpt_finish(&k, path);
+    MUST(rc);
+    uint64_t builds = a->counts.neighbor_builds;
+    MUST(sand_sim_run(a, 3e-6));
+    sand_sim *b = collide_sim(1, collide_L, collide_lo);
+    MUST(sand_ckpt_load(&k, path, "periodic"));
+    rc = sand_sim_state_io(b, &k);
+    sand_ckpt_close(&k);
+    MUST(rc);
+    MUST(sand_sim_run(b, 3e-6));
+    int same = a->n == b->n && a->nc == b->nc && a->t == b->t && memcmp(a->g, b->g, a->n * sizeof *a->g) == 0;
+    for (size_t q = 0; same && q < a->nc; q++)   /* the contacts but their pair constants' pointer */
+        same = memcmp(&a->c[q].pub, &b->c[q].pub, sizeof a->c[q].pub) == 0 &&
+               memcmp(a->c[q].sw, b->c[q].sw, sizeof a->c[q].sw) == 0 && a->c[q].phi_prev == b->c[q].phi_prev;
+    tap_ok(same,
+           "restored from a checkpoint mid-collision (%llu rebuilds after it), the run goes on bit for bit",
+           (unsigned long long)(a->counts.neighbor_builds - builds));
+    /* another box: refused by name */
+    double L2[3] = {collide_L[0] * 1.01, collide_L[1], 0};
+    sand_sim *c = collide_sim(1, L2, collide_lo);
+    MUST(sand_ckpt_load(&k, path, "periodic"));
+    rc = sand_sim_state_io(c, &k);
+    sand_ckpt_close(&k);
+    tap_ok(rc && strstr(sand_errmsg(), "periodic box's lengths"), "a checkpoint of another box is refused (%s)",
+           rc ? sand_errmsg() : "accepted");
+    sand_sim_free(a);
+    sand_sim_free(b);
+    sand_sim_free(c);
+    remove(path);
+}
+
+/* ------------------------------------------------------------------ */
 /* Refusals: one line naming what is wrong.                             */
 
 static void refuse(const char *what, const char *needle, unsigned axes, const double L[3], int wall)
@@ -557,7 +609,7 @@ static void refuse(const char *what, const char *needle, unsigned axes, const do
 
 int main(void)
 {
-    tap_plan(33);
+    tap_plan(35);
     MUST(sand_material_preset("silica", &silica));
     chain_test();
     collide_test();
@@ -568,6 +620,7 @@ int main(void)
     search_test(5, 1);
     search_test(2, 0);
     crystal_test();
+    checkpoint_test();
     double L10[3] = {10 * r, 10 * r, 10 * r}, Lshort[3] = {10 * r, 3 * r, 10 * r}, L4[3] = {4.9 * r, 10 * r, 10 * r};
     refuse("a box shorter than twice the cutoff", "y length", 7, Lshort, 0);
     refuse("a grain outside the box", "outside the box on x", 1, L4, 0);
