@@ -193,6 +193,9 @@ int sand_scene_export_lammps(const sand_scene *s, const char *dir)
     int *gtype = NULL, wtype[64];
     export_types ty = {0};
     double travel = 0;
+    if (!rc && s->box.periodic)   /* the deck's boundary is m m m: it would drop the images */
+        rc = sand_error(SAND_EINVAL, "export-lammps: %s: field 'box.periodic': a periodic box is not exported "
+                        "(the deck's boundary is shrink-wrapped, m m m): expected no periodic axis", s->source);
     if (!rc && nw > 64) rc = sand_error(SAND_EINVAL, "export-lammps: %zu walls, at most 64", nw);
     for (size_t k = 0; !rc && k < nw; k++) {
         const sand_wall *w = sand_sim_wall(sim, k);

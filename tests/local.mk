@@ -47,7 +47,7 @@ tests_test_sim_cells_LDADD = $(TAP_LDADD)
 TESTS += tests/test-sim-cells
 # Periodic boundaries (issue 14).
 check_PROGRAMS += tests/test-periodic
-tests_test_periodic_LDADD = $(TAP_LDADD)
+tests_test_periodic_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
 tests_test_periodic_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-periodic
 # Threads: the same bytes for any thread count (issue 12).

@@ -607,9 +607,46 @@ static void refuse(const char *what, const char *needle, unsigned axes, const do
     sand_sim_free(s);
 }
 
+/* ------------------------------------------------------------------ */
+/* The scene fields: the box reaches the engine; bad boxes are refused
+ * naming the field.                                                    */
+
+static void scene_test(void)
+{
+    const char *box[] = {"box.periodic=[\"x\", \"z\"]", "box.length_x=8e-3", "box.length_z=1e-3",
+                         "box.origin_x=-1e-4", "box.origin_z=-5e-4"};
+    sand_scene sc;
+    sand_sim *s = NULL;
+    double L[3], lo[3];
+    int rc = sand_scene_open(&sc, "chain50", box, 5);
+    if (!rc) rc = sand_scene_build(&sc, &s);
+    unsigned axes = s ? sand_sim_periodic(s, L, lo) : 0;
+    tap_ok(!rc && axes == 5 && L[0] == 8e-3 && L[1] == 0 && L[2] == 1e-3 && lo[0] == -1e-4 && lo[2] == -5e-4,
+           "chain50 with box.periodic = [\"x\", \"z\"]: the engine's box is the scene's (%s)",
+           rc ? sand_errmsg() : "ok");
+    sand_sim_free(s);
+    static const struct { const char *scene, *sets[3], *field; } bad[] = {
+        {"chain50", {"box.periodic=[\"x\"]"}, "field 'box.periodic': x is periodic: expected box.length_x"},
+        {"chain50", {"box.length_y=1e-3"}, "field 'box.length_y': expected it only on a periodic axis"},
+        {"chain50", {"box.periodic=[\"x\"]", "box.length_x=1e-3"}, "field 'box.origin_x': grain 9 at x"},
+        {"cake-compress", {"box.periodic=[\"y\"]", "box.length_y=1e-3"}, "field 'walls[0].radius'"},
+        {"cake-compress-plane", {"box.periodic=[\"z\"]", "box.length_z=1e-3"}, "field 'walls[0].at'"},
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
+        int n = bad[k].sets[1] ? 2 : 1;
+        s = NULL;
+        rc = sand_scene_open(&sc, bad[k].scene, bad[k].sets, n);
+        if (!rc) rc = sand_scene_build(&sc, &s);
+        const char *msg = rc ? sand_errmsg() : "";
+        tap_ok(rc == SAND_EINVAL && strstr(msg, bad[k].field) && !strchr(msg, '\n'), "%s --set %s: %s",
+               bad[k].scene, bad[k].sets[n - 1], rc ? msg : "accepted");
+        sand_sim_free(s);
+    }
+}
+
 int main(void)
 {
-    tap_plan(35);
+    tap_plan(41);
     MUST(sand_material_preset("silica", &silica));
     chain_test();
     collide_test();
@@ -621,6 +658,7 @@ int main(void)
     search_test(2, 0);
     crystal_test();
     checkpoint_test();
+    scene_test();
     double L10[3] = {10 * r, 10 * r, 10 * r}, Lshort[3] = {10 * r, 3 * r, 10 * r}, L4[3] = {4.9 * r, 10 * r, 10 * r};
     refuse("a box shorter than twice the cutoff", "y length", 7, Lshort, 0);
     refuse("a grain outside the box", "outside the box on x", 1, L4, 0);
