@@ -32,7 +32,7 @@ static int get(sand_ckpt *k, void *p, size_t n)
 {
     if (n > k->len - k->pos)
         return sand_error(SAND_EINVAL, "%s: ends early: not a whole checkpoint", k->path);
-    memcpy(p, k->buf + k->pos, n);
+    if (n) memcpy(p, k->buf + k->pos, n);   /* an empty array may be NULL (no walls) */
     k->pos += n;
     return SAND_OK;
 }
