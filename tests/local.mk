@@ -50,6 +50,9 @@ check_PROGRAMS += tests/test-periodic
 tests_test_periodic_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
 tests_test_periodic_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-periodic
+# Its 2-thread run: threads that sleep at a barrier, not spin (spinning on
+# a busy machine took 20 s of CPU instead of 2).
+AM_TESTS_ENVIRONMENT += OMP_WAIT_POLICY=passive; export OMP_WAIT_POLICY;
 # Threads: the same bytes for any thread count (issue 12).
 TESTS += tests/test-threads.sh
 EXTRA_DIST += tests/test-threads.sh
