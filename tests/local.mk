@@ -98,7 +98,7 @@ EXTRA_DIST += tests/test-run-edges.sh tests/test-run-outputs.sh tests/test-check
 	tests/tap.sh
 # Issue 15: the ParaView frames (output.vtp) parse and hold frames.xyz's numbers.
 TESTS += tests/test-vtp.sh
-EXTRA_DIST += tests/test-vtp.sh tests/vtp_check.py
+EXTRA_DIST += tests/test-vtp.sh tests/vtp_check.py tests/tap.py
 # reports/sandio.py reads what sand run writes.
 TESTS += tests/test-sandio.sh
 EXTRA_DIST += tests/test-sandio.sh tests/sandio_check.py

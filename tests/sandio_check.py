@@ -12,16 +12,9 @@ top, chain, cake, version = sys.argv[1:5]
 sys.path.insert(0, os.path.join(top, "reports"))
 import sandio  # noqa: E402
 
-n = 0
-failed = 0
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from tap import done, ok  # noqa: E402
 
-
-def ok(cond, what):
-    global n, failed
-    n += 1
-    if not cond:
-        failed += 1
-    print(("ok" if cond else "not ok") + " %d - %s" % (n, what))
 
 
 def plain(path):
@@ -114,5 +107,4 @@ with tempfile.TemporaryDirectory() as tmp:
        and t.units["v_crit_m_s"] == "m/s" and t.units["radius_um"] == "um"
        and math.isnan(t["v_crit_m_s"][0]) and t["v_crit_m_s"][1] == 1.9 and list(t["note"]) == ["x", "y"],
        "escaped header values come back as written, nan is NaN, v_crit_m_s is in m/s")
-print("1..%d" % n)
-sys.exit(1 if failed else 0)
+done()

@@ -7,23 +7,10 @@ import os
 import sys
 import xml.etree.ElementTree as ET
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from tap import done, ok, skip  # noqa: E402
+
 out = sys.argv[1]
-n = 0
-failed = 0
-
-
-def ok(cond, what):
-    global n, failed
-    n += 1
-    if not cond:
-        failed += 1
-    print(("ok" if cond else "not ok") + " %d - %s" % (n, what))
-
-
-def skip(what, why):
-    global n
-    n += 1
-    print("ok %d - %s # SKIP %s" % (n, what, why))
 
 
 def xyz_frames(path):
@@ -131,5 +118,4 @@ else:
                  and p.GetCellData().GetArray("normal_force_dyn").GetNumberOfTuples() == p.GetNumberOfCells()
                  and abs(pd.GetArray("radius_cm").GetValue(0) - grains[0][0]) == 0)
     ok(good, "vtkXMLPolyDataReader reads every frame: its points, arrays and cells")
-print("1..%d" % n)
-sys.exit(1 if failed else 0)
+done()
