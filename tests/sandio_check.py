@@ -16,7 +16,6 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from tap import done, ok  # noqa: E402
 
 
-
 def plain(path):
     """(comment lines, column names, rows as strings) with the csv module."""
     with open(path, newline="") as f:
