@@ -404,17 +404,18 @@ typedef struct sand_energy {
     double diss_break;    /* left in contacts when they broke, dissipated by breaking */
     double work_walls;    /* work done by the moving walls on the grains */
     double work_external; /* work done by external loads (sand_sim_set_grain_load) */
+    double work_box;      /* work done by the shrinking box's remap (sand_sim_set_strain_rate) */
     double kinetic, potential, dissipated; /* sums of the above */
-    double total;       /* kinetic + potential + dissipated - work_walls - work_external */
+    double total;       /* kinetic + potential + dissipated - work_walls - work_external - work_box */
     double scale;       /* |kinetic| + |potential| + |dissipated| + |works|: for relative errors */
 } sand_energy;
 
 /* The energy terms in the order of a time series' columns, named with
  * their unit: E_kin_trans_erg, E_kin_rot_erg, E_pot_<channel>_erg for each
  * channel with has_pot, E_diss_break_erg, E_diss_<channel>_erg for each
- * with has_diss, W_walls_erg, W_external_erg, E_total_erg. Fills t (room
+ * with has_diss, W_walls_erg, W_external_erg, W_box_erg, E_total_erg. Fills t (room
  * for SAND_ENERGY_TERMS_MAX) and returns the count. */
-#define SAND_ENERGY_TERMS_MAX (2 * SAND_NCHANNELS + 6)
+#define SAND_ENERGY_TERMS_MAX (2 * SAND_NCHANNELS + 7)
 typedef struct sand_energy_term {
     char name[48];
     double value;
@@ -564,6 +565,22 @@ int sand_sim_set_periodic(sand_sim *sim, unsigned axes, const double length[3], 
 /* The periodic axes (bits), and each axis' length and lower end (when
  * length, origin are not NULL; 0 on the other axes). */
 unsigned sand_sim_periodic(const sand_sim *sim, double length[3], double origin[3]);
+/* A shrinking periodic box: every periodic axis shrinks as
+ * L(t) = L(0) exp(-rate t) (rate >= 0 [1/s]; 0: a fixed box), the grains'
+ * positions remapped affinely about the box origin each step, their
+ * velocities left peculiar; the remap's work is booked as work_box. No
+ * walls; the run stops when a length falls below 2 (2 r_max + skin).
+ * Before prepare. */
+int sand_sim_set_strain_rate(sand_sim *sim, double rate);
+/* The box now: pressure [dyn/cm^2 = 0.1 Pa] from the virial,
+ * P = (sum_i m v_i^2 + sum_c f_c . d_c) / (3 V), its kinetic part, the
+ * filling factor (grain volume / V) and the volume V [cm^3]. Grain pairs
+ * only (f on j, d = x_j - x_i the minimum image); needs all three axes
+ * periodic and a prepared simulation. */
+typedef struct sand_box_state {
+    double pressure, pressure_kin, filling, volume, length[3];
+} sand_box_state;
+int sand_sim_box(const sand_sim *sim, sand_box_state *b);
 
 /* Observers of events; mask of (1u << kind) bits. */
 int sand_sim_add_observer(sand_sim *sim, unsigned mask, sand_observer_fn fn, void *ctx);

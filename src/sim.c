@@ -337,6 +337,35 @@ int sand_sim_set_periodic(sand_sim *s, unsigned axes, const double length[3], co
     return SAND_OK;
 }
 
+int sand_sim_set_strain_rate(sand_sim *s, double rate)
+{
+    int rc;
+    if ((rc = not_prepared(s, "strain rate"))) return rc;
+    if (!(rate >= 0 && isfinite(rate)))
+        return sand_error(SAND_EINVAL, "strain rate: expected >= 0 and finite 1/s (got %g)", rate);
+    s->box_rate = rate;
+    return SAND_OK;
+}
+
+int sand_sim_box(const sand_sim *s, sand_box_state *b)
+{
+    if (!s->prepared) return sand_error(SAND_EINVAL, "box: the simulation is not prepared");
+    if (s->periodic != 7) return sand_error(SAND_EINVAL, "box: the pressure needs all three axes periodic (got %u)",
+                                            s->periodic);
+    double V = s->box_L[0] * s->box_L[1] * s->box_L[2], mv2 = 0, vg = 0;
+    for (size_t i = 0; i < s->n; i++) {   /* in the grains' order: the same sum whatever the threads */
+        const sand_grain *g = &s->g[i];
+        mv2 += g->m * (g->v[0] * g->v[0] + g->v[1] * g->v[1] + g->v[2] * g->v[2]);
+        vg += g->r * g->r * g->r;
+    }
+    b->volume = V;
+    b->pressure_kin = mv2 / (3.0 * V);
+    b->pressure = (mv2 + s->virial[0] + s->virial[1] + s->virial[2]) / (3.0 * V);
+    b->filling = 4.0 / 3.0 * M_PI * vg / V;
+    memcpy(b->length, s->box_L, sizeof b->length);
+    return SAND_OK;
+}
+
 unsigned sand_sim_periodic(const sand_sim *s, double length[3], double origin[3])
 {
     if (length) memcpy(length, s->box_L, sizeof s->box_L);

@@ -258,6 +258,14 @@ int sand_cells_build(sand_sim *sim)
             if (count[t] && sim->type_r[t] < sim->type_r[tmax]) next = fmax(next, sim->type_r[t]);
         r_cells = next;
     }
+    if (sim->box_rate > 0)   /* the shrinking box: still twice the longest cutoff (as prepare checked) */
+        for (int k = 0; k < 3; k++)
+            if (sim->periodic >> k & 1 && !(sim->box_L[k] >= 2.0 * (2.0 * rmax + sim->skin)))
+                return sand_error(SAND_EINVAL, "shrinking box: at t = %g s the %c length %g cm is below twice the "
+                                  "longest cutoff, 2 (2 r_max + skin) = %g cm: end the run earlier (t_end), or "
+                                  "start from a larger box with more grains", sim->t, "xyz"[k], sim->box_L[k],
+                                  2.0 * (2.0 * rmax + sim->skin));
+    memcpy(sim->box_L_built, sim->box_L, sizeof sim->box_L);
     double h = 2.0 * r_cells + sim->skin;
     cell_grid cg;
     for (int k = 0; k < 3; k++) {
@@ -404,8 +412,16 @@ int sand_cells_build(sand_sim *sim)
 
 int sand_cells_update(sand_sim *sim)
 {
-    /* Rebuild when the largest displacement since the build exceeds skin/2. */
+    /* Rebuild when the largest displacement since the build exceeds skin/2;
+     * in a shrinking box, the displacement plus the box's change, since a
+     * pair's image moves by the change (|m| <= 1 box lengths apart). */
     double lim = 0.25 * sim->skin * sim->skin, worst = 0;
+    if (sim->box_rate > 0) {
+        double dL = 0;
+        for (int k = 0; k < 3; k++) dL = fmax(dL, fabs(sim->box_L_built[k] - sim->box_L[k]));
+        if (!(dL < 0.5 * sim->skin)) return sand_cells_build(sim);
+        lim = (0.5 * sim->skin - dL) * (0.5 * sim->skin - dL);
+    }
     size_t n = sim->n;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(sim_threads(sim)) if (n >= SIM_PARALLEL_MIN) reduction(max : worst)

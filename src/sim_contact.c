@@ -75,10 +75,22 @@ static void wall_apply(sand_sim *sim, const sim_contact *c, const sim_ceval *e)
     }
 }
 
+/* The virial of a grain pair in a periodic box: f_k d_k, f the full
+ * force on j (tangential parts included), d = x_j - x_i the minimum image
+ * (the pressure, sand_sim_box; the shrinking box's work). Summed in the
+ * contacts' order on both paths, so the sum is that of one thread. */
+static inline void virial_add(sand_sim *sim, const sim_contact *c, const sim_ceval *e)
+{
+    if (!sim->periodic || c->pub.j_is_wall) return;
+    const double *xi = sim->g[c->i].x, *xj = sim->g[c->j].x;
+    for (int k = 0; k < 3; k++) sim->virial[k] += e->f[k] * sim_image(sim, k, xj[k] - xi[k]);
+}
+
 /* The force of contact c on its bodies at once (the one-thread path):
  * f on j, -f on i, and the torques. */
 static void apply(sand_sim *sim, const sim_contact *c, const sim_ceval *e)
 {
+    virial_add(sim, c, e);
     sand_grain *gi = &sim->g[c->i];
     for (int k = 0; k < 3; k++) { gi->f[k] -= e->f[k]; gi->t[k] += e->ti[k]; }
     if (c->pub.j_is_wall) {
@@ -529,6 +541,7 @@ int sand_contacts_update(sand_sim *sim)
     int rc, broke;
     size_t nc = sim->nc;
     if (sand_grow((void **)&sim->ce, &sim->capce, nc + 1, sizeof *sim->ce)) return SAND_ENOMEM;
+    sim->virial[0] = sim->virial[1] = sim->virial[2] = 0.0;
     /* The records cost memory traffic that only threads repay. */
     if (sim_threads(sim) <= 1 || nc < SIM_PARALLEL_MIN) return contacts_update_serial(sim);
     /* Existing contacts: each evaluated on its own, in parallel ... */
@@ -545,6 +558,8 @@ int sand_contacts_update(sand_sim *sim)
     }
     evals_count(sim, taken);
     if ((rc = contacts_scan(sim, 0))) return rc;
+    if (sim->periodic)
+        for (size_t k = 0; k < sim->nc; k++) virial_add(sim, &sim->c[k], &sim->ce[k]);
     return forces_gather(sim);
 }
 

@@ -39,10 +39,11 @@ void sand_sim_energy(const sand_sim *s, sand_energy *e)
         e->dissipated += e->diss[k];
         e->scale += fabs(e->pot[k]);
     }
-    e->total = e->kinetic + e->potential + e->dissipated - e->work_walls - e->work_external;
+    e->total = e->kinetic + e->potential + e->dissipated - e->work_walls - e->work_external - e->work_box;
     e->scale += fabs(e->dissipated);
     e->scale += fabs(e->work_walls);
     e->scale += fabs(e->work_external);
+    e->scale += fabs(e->work_box);
 }
 
 int sand_energy_terms(const sand_energy *e, sand_energy_term *t)
@@ -58,6 +59,7 @@ int sand_energy_terms(const sand_energy *e, sand_energy_term *t)
         if (sand_channel(k)->has_diss) TERM(e->diss[k], "E_diss_%s_erg", sand_channel(k)->name);
     TERM(e->work_walls, "W_walls_erg");
     TERM(e->work_external, "W_external_erg");
+    TERM(e->work_box, "W_box_erg");
     TERM(e->total, "E_total_erg");
 #undef TERM
     return n;

@@ -39,6 +39,33 @@ static void kick(sand_sim *sim, double h)
     }
 }
 
+/* The shrinking box over one drift: each periodic axis L' = L exp(-rate dt)
+ * (a constant true strain rate, the same distance from quasi-static at
+ * every filling factor, where a linear L(t) would strain ever faster as
+ * the box closes), each grain remapped affinely about the origin,
+ * x' = lo + (x - lo) L'/L (LAMMPS fix deform remap x), so a minimum-image
+ * separation d becomes d L'/L across the boundary too. Velocities stay
+ * peculiar (not remapped): the remap carries the mean flow, v is each
+ * grain's velocity relative to it (the pressure's kinetic term), and a
+ * grain crossing the boundary keeps its velocity (a streaming velocity
+ * would jump by rate L there). */
+static void box_remap(sand_sim *sim, double dt)
+{
+    double shrink = exp(-sim->box_rate * dt), f[3] = {1, 1, 1};
+    for (int k = 0; k < 3; k++) {
+        sim->box_strain[k] = 0.0;
+        if (!(sim->periodic >> k & 1)) continue;
+        double L = sim->box_L[k] * shrink;
+        f[k] = L / sim->box_L[k];
+        sim->box_strain[k] = f[k] - 1.0;
+        sim->box_L[k] = L;
+    }
+    size_t n = sim->n;
+    SIM_PARALLEL_FOR(sim, n)
+    for (size_t i = 0; i < n; i++)
+        for (int k = 0; k < 3; k++) sim->g[i].x[k] = sim->box_lo[k] + (sim->g[i].x[k] - sim->box_lo[k]) * f[k];
+}
+
 static void drift(sand_sim *sim, double dt)
 {
     size_t n = sim->n, nc = sim->nc;
@@ -62,6 +89,7 @@ static void drift(sand_sim *sim, double dt)
         for (int k = 0; k < 3; k++) wl->x[k] += dt * wl->v[k];
         if (wl->mass > 0) wl->travel += dt * (wl->v[0] * wl->axis[0] + wl->v[1] * wl->axis[1] + wl->v[2] * wl->axis[2]);
     }
+    if (sim->box_rate > 0) box_remap(sim, dt);
     if (sim->state & SIM_STATE_POINTERS) {
         /* Contact pointers turn with their grain (W07); walls do not turn.
          * Each grain's turn as a matrix once per grain (sand_rotation). */
@@ -121,6 +149,11 @@ int sand_integrate_forces(sand_sim *s)
 static int forces_and_wall_work(sand_sim *sim)
 {
     double w0 = sim->rule->w_old, w1 = sim->rule->w_new;
+    /* Work of the box's remap, by the same rule: each pair's separation
+     * moves by (L'/L - 1) d, so the work done on the contacts is
+     * -sum_k strain_k sum_c f_k d_k (the virial; grain pairs only, no walls). */
+    if (sim->box_rate > 0)
+        for (int k = 0; k < 3; k++) sim->e.work_box -= w0 * sim->box_strain[k] * sim->virial[k];
     /* Work of wall w: -(w0 f_old + w1 f_new) . v_w dt, f = force on the wall. */
     for (size_t w = 0; w < sim->nw; w++) {
         const sand_wall *wl = &sim->w[w];
@@ -129,6 +162,8 @@ static int forces_and_wall_work(sand_sim *sim)
     }
     int rc = sand_integrate_forces(sim);
     if (rc) return rc;
+    if (sim->box_rate > 0)
+        for (int k = 0; k < 3; k++) sim->e.work_box -= w1 * sim->box_strain[k] * sim->virial[k];
     for (size_t w = 0; w < sim->nw; w++) {
         const sand_wall *wl = &sim->w[w];
         sim->e.work_walls -= w1 * sim->dt *

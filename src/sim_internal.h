@@ -135,6 +135,10 @@ struct sand_sim {
      * one's length and lower end; 0: none */
     unsigned periodic;
     double box_L[3], box_lo[3];
+    /* the shrinking box (sand_sim_set_strain_rate): the rate [1/s], the
+     * lengths at the last neighbour build, this step's strain L'/L - 1 per
+     * axis, and the contact virial sum_c f_k d_k of the last evaluation */
+    double box_rate, box_L_built[3], box_strain[3], virial[3];
     /* the channel table (sim_channels.c), and the enabled channels by what
      * they do (set by prepare) */
     const struct sim_channel *rows[SAND_NCHANNELS];

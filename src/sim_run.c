@@ -104,6 +104,11 @@ static int pairs_prepare(sand_sim *s)
  * plane lies along the periodic axes and a wall sphere is refused. */
 static int periodic_check(const sand_sim *s)
 {
+    if (s->box_rate > 0 && !s->periodic)
+        return sand_error(SAND_EINVAL, "shrinking box: a strain rate needs a periodic axis (sand_sim_set_periodic)");
+    if (s->box_rate > 0 && s->nw)   /* the remap moves grains along a plane, whose contacts it would shear */
+        return sand_error(SAND_EINVAL, "shrinking box: a strain rate with walls is not supported (%zu walls): "
+                          "remove the walls or the strain rate", s->nw);
     if (!s->periodic) return SAND_OK;
     static const char name[] = "xyz";
     double rmax = 0;

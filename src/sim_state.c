@@ -6,7 +6,8 @@
  * the last build that decide the next rebuild), so that the steps after a
  * restore are those the run would have taken. Derived at prepare and
  * checked equal rather than read: the pair table, the time step, the
- * neighbour skin; the periodic box, a setting. Scratch (the spatial sort,
+ * neighbour skin; the periodic axes and origin, settings (the lengths
+ * are state: a box may shrink). Scratch (the spatial sort,
  * the cell grid, the turn of each grain over a drift) and the step's
  * queues (fixes, events: empty between steps) are not state. The engine draws no random numbers. */
 #include "config.h"
@@ -37,7 +38,7 @@ int sand_sim_state_io(sand_sim *s, sand_ckpt *k)
         (rc = sand_ckpt_same(k, "dt", &s->dt, sizeof s->dt, 1, "the time step")) ||
         (rc = sand_ckpt_same(k, "skin", &s->skin, sizeof s->skin, 1, "the neighbour skin")) ||
         (rc = sand_ckpt_same(k, "periodic", &s->periodic, sizeof s->periodic, 1, "the periodic axes")) ||
-        (rc = sand_ckpt_same(k, "box_length", s->box_L, sizeof *s->box_L, 3, "the periodic box's lengths")) ||
+        (rc = sand_ckpt_same(k, "strain_rate", &s->box_rate, sizeof s->box_rate, 1, "the box's strain rate")) ||
         (rc = sand_ckpt_same(k, "box_origin", s->box_lo, sizeof *s->box_lo, 3, "the periodic box's origin")) ||
 (rc = sand_ckpt_same(k, "observers", &s->nobs, sizeof s->nobs, 1, "the observers")))
         return rc;
@@ -47,6 +48,11 @@ int sand_sim_state_io(sand_sim *s, sand_ckpt *k)
     if ((rc = SAND_CKN(k, s->g, n)) || (rc = SAND_CKN(k, s->id, n)) || (rc = SAND_CKN(k, s->slot, n)) ||
         (rc = SAND_CKN(k, s->w, nw)) || (rc = SAND_CK(k, s->t)) || (rc = SAND_CK(k, s->step)) ||
         (rc = SAND_CK(k, s->stopped)) || (rc = SAND_CK(k, s->counts)))
+        return rc;
+    /* The box: its lengths shrink (sand_sim_set_strain_rate); the lengths
+     * at the last build decide the next; the virial of the last
+     * evaluation is the remap work's old end. */
+    if ((rc = SAND_CKN(k, s->box_L, 3)) || (rc = SAND_CKN(k, s->box_L_built, 3)) || (rc = SAND_CKN(k, s->virial, 3)))
         return rc;
     int loads = s->load != NULL;
     if ((rc = SAND_CK(k, loads))) return rc;

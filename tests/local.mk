@@ -50,6 +50,11 @@ check_PROGRAMS += tests/test-periodic
 tests_test_periodic_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
 tests_test_periodic_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-periodic
+# The shrinking periodic box and its virial pressure (issue 14, item 2).
+check_PROGRAMS += tests/test-box-shrink
+tests_test_box_shrink_LDADD = $(TAP_LDADD)
+tests_test_box_shrink_LDFLAGS = $(TAP_STATIC)
+TESTS += tests/test-box-shrink
 # Its 2-thread run: threads that sleep at a barrier, not spin (spinning on
 # a busy machine took 20 s of CPU instead of 2).
 AM_TESTS_ENVIRONMENT += OMP_WAIT_POLICY=passive; export OMP_WAIT_POLICY;

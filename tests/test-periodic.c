@@ -572,13 +572,14 @@ static void checkpoint_test(void)
     tap_ok(same,
            "restored from a checkpoint mid-collision (%llu rebuilds after it), the run goes on bit for bit",
            (unsigned long long)(a->counts.neighbor_builds - builds));
-    /* another box: refused by name */
-    double L2[3] = {collide_L[0] * 1.01, collide_L[1], 0};
-    sand_sim *c = collide_sim(1, L2, collide_lo);
+    /* another box: refused by name (its origin: the lengths are state,
+     * a shrinking box's, sand_sim_set_strain_rate) */
+    double lo2[3] = {collide_lo[0] - 0.1 * r, collide_lo[1], 0};
+    sand_sim *c = collide_sim(1, collide_L, lo2);
     MUST(sand_ckpt_load(&k, path, "periodic"));
     rc = sand_sim_state_io(c, &k);
     sand_ckpt_close(&k);
-    tap_ok(rc && strstr(sand_errmsg(), "periodic box's lengths"), "a checkpoint of another box is refused (%s)",
+    tap_ok(rc && strstr(sand_errmsg(), "periodic box's origin"), "a checkpoint of another box is refused (%s)",
            rc ? sand_errmsg() : "accepted");
     sand_sim_free(a);
     sand_sim_free(b);

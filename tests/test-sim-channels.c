@@ -55,11 +55,12 @@ int main(void)
            "event kinds: made, broken, sample and each channel's events by the channel's name");
     tap_ok(params, "every parameter's default lies in its range (at most %d per channel)", SIM_MAX_PARAMS);
 
-    /* 7: the series columns, in the order series.csv has had them. */
+    /* 7: the series columns, in the order series.csv has had them (W_box_erg
+     * came with the shrinking box, issue 14). */
     static const char *const cols[] = {
         "E_kin_trans_erg", "E_kin_rot_erg", "E_pot_normal_erg", "E_pot_roll_erg", "E_pot_slide_erg",
         "E_pot_twist_erg", "E_diss_break_erg", "E_diss_roll_erg", "E_diss_slide_erg", "E_diss_twist_erg",
-        "E_diss_asperity_erg", "E_diss_damping_erg", "W_walls_erg", "W_external_erg", "E_total_erg"};
+        "E_diss_asperity_erg", "E_diss_damping_erg", "W_walls_erg", "W_external_erg", "W_box_erg", "E_total_erg"};
     sand_energy e;
     memset(&e, 0, sizeof e);
     e.kin_rot = 1;
@@ -69,7 +70,7 @@ int main(void)
     sand_energy_term t[SAND_ENERGY_TERMS_MAX];
     int nt = sand_energy_terms(&e, t), same = nt == (int)(sizeof cols / sizeof *cols);
     for (int k = 0; same && k < nt; k++) same = !strcmp(t[k].name, cols[k]);
-    tap_ok(same && t[1].value == 1 && t[4].value == 2 && t[11].value == 3 && t[14].value == 4,
+    tap_ok(same && t[1].value == 1 && t[4].value == 2 && t[11].value == 3 && t[15].value == 4,
            "energy terms: %d columns, named and ordered as series.csv's, with their values", nt);
 
     /* 8-13: parameters through the simulation. */
