@@ -37,7 +37,7 @@ SAND_SCENE_FILES = scenes/pair-flat.cfg scenes/pair-equal.cfg scenes/vibration.c
 	scenes/chain50.cfg scenes/ice-chain100.cfg scenes/cake-compress.cfg \
 	scenes/cake-compress-plane.cfg scenes/cake-compress-rbd.cfg \
 	scenes/sound-rbd-weak.cfg scenes/sound-rbd-strong.cfg \
-	scenes/sound-ccp.cfg scenes/sound-ccp-wallgrain.cfg
+	scenes/sound-ccp.cfg scenes/sound-ccp-wallgrain.cfg scenes/box-compress.cfg
 EXTRA_DIST += $(SAND_SCENE_FILES) src/scene_builtin.awk
 CLEANFILES += src/scene_builtins.c
 src/scene_builtins.c: $(SAND_SCENE_FILES) src/scene_builtin.awk

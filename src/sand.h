@@ -941,7 +941,8 @@ enum {
     SAND_OBS_CONTACTS = 1u << 2,   /* number of contacts */
     SAND_OBS_FILLING = 1u << 3,    /* filling factor of the grains between the walls */
     SAND_OBS_RESPONSE = 1u << 4,   /* first-response time of each grain (response.csv) */
-    SAND_OBS_COMPRESSION = 1u << 5 /* PD08's compression curve (compression.csv) */
+    SAND_OBS_COMPRESSION = 1u << 5, /* PD08's compression curve (compression.csv) */
+    SAND_OBS_BOX = 1u << 6          /* the periodic box: lengths, virial pressure, filling factor */
 };
 
 #define SAND_SCENE_MAX_WALLS 4
@@ -1000,6 +1001,7 @@ typedef struct sand_scene {
         unsigned periodic;     /* axes that repeat: bits 0, 1, 2 for x, y, z */
         double length[3];      /* [cm] on each periodic axis (0: not given) */
         double origin[3];      /* [cm] the box's lower corner */
+        double strain_rate;    /* [1/s] L(t) = L(0) exp(-rate t) on the periodic axes (0: fixed) */
     } box;
     struct {
         int normal, roll, slide, twist, asperity, damping;

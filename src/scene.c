@@ -542,6 +542,11 @@ static int resolve_box(reader *r, sand_scene *sc)
         if (!per && given(r, len[k]))
             return bad_field(r, len[k], "expected it only on a periodic axis: add \"%c\" to box.periodic", "xyz"[k]);
     }
+    if (sc->box.strain_rate > 0 && !sc->box.periodic)
+        return bad_field(r, "box.strain_rate", "a shrinking box needs periodic axes: set box.periodic");
+    if (sc->box.strain_rate > 0 && sc->n_walls)
+        return bad_field(r, "box.strain_rate", "a shrinking box takes no walls (the remap would shear their "
+                         "contacts): expected no walls, or box.strain_rate = 0");
     for (int k = 0; k < sc->n_walls && sc->box.periodic; k++) {
         const sand_scene_wall *W = &sc->walls[k];
         if (!isinf(W->radius))
@@ -562,6 +567,9 @@ static int resolve_output(reader *r, sand_scene *sc)
         return bad_field(r, blame(r, walls, 2), "\"wall_force\" and \"filling_factor\" need walls");
     if ((sc->observers & SAND_OBS_COMPRESSION) && sc->n_walls != 2)
         return bad_field(r, blame(r, walls, 2), "\"compression\" needs two walls (one fixed, one moving)");
+    if ((sc->observers & SAND_OBS_BOX) && sc->box.periodic != 7)
+        return bad_field(r, given(r, "box.periodic") ? "box.periodic" : "observers",
+                         "\"box\" (the pressure of a volume) needs x, y and z periodic");
     if (sc->output.vtp && !(sc->output.xyz_interval > 0))
         return bad_field(r, "output.vtp", "the ParaView frames come at output.xyz_interval: expected it > 0 too");
     if (!given(r, "output.csv_interval")) sc->output.csv_interval = sc->time.duration / 1000; /* 1000 rows */

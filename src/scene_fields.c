@@ -47,6 +47,7 @@ static const scene_name observers[] = {
     {SAND_OBS_FILLING, "filling_factor", "filling factor of the grains between the walls (needs walls)"},
     {SAND_OBS_RESPONSE, "response", "first-response time of each grain: response.csv, soundspeed.csv"},
     {SAND_OBS_COMPRESSION, "compression", "PD08's compression curve: compression.csv (needs two walls)"},
+    {SAND_OBS_BOX, "box", "the periodic box's lengths, virial pressure and filling factor (needs x, y, z periodic)"},
 };
 const scene_names sand_scene_observers = NAMES("observers", observers);
 
@@ -237,6 +238,10 @@ const scene_field sand_scene_fields[] = {
      .def = 0, .doc = "the box's lower end along y (y periodic): every grain starts in [origin, origin + length)"},
     {.path = "box.origin_z", .type = SF_DOUBLE, AT(double, box.origin[2]), .unit = "cm", .lo = -10, .hi = 10,
      .def = 0, .doc = "the box's lower end along z (z periodic): every grain starts in [origin, origin + length)"},
+    /* 1e9 1/s: a strain of 1e-3 in a microsecond, far beyond quasi-static
+     * for micron grains (contact periods of ns), the bound of a typo */
+    {.path = "box.strain_rate", .type = SF_DOUBLE, AT(double, box.strain_rate), .unit = "1/s", .lo = 0, .hi = 1e9,
+     .def = 0, .doc = "the box shrinks as L0 exp(-rate t) on its periodic axes, grains remapped affinely (0: fixed)"},
 
     /* The channels: the engine's table (sand_channel) gives each switch,
      * group and parameter its doc, and each parameter its unit, range and

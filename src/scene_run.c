@@ -125,7 +125,8 @@ int sand_scene_apply_settings(const sand_scene *s, sand_sim *sim)
         (rc = sand_sim_set_allow_coarse(sim, s->time.allow_coarse)) ||
         (rc = sand_sim_set_threads(sim, (int)s->time.threads)) ||
         (s->time.dt > 0 && (rc = sand_sim_set_dt(sim, s->time.dt))) ||
-        (s->box.periodic && (rc = sand_sim_set_periodic(sim, s->box.periodic, s->box.length, s->box.origin))))
+        (s->box.periodic && (rc = sand_sim_set_periodic(sim, s->box.periodic, s->box.length, s->box.origin))) ||
+        (s->box.strain_rate > 0 && (rc = sand_sim_set_strain_rate(sim, s->box.strain_rate))))
         return rc;
     return SAND_OK;
 }
@@ -402,6 +403,15 @@ static int run_sample(const sand_sim *sim, const sand_event *ev, void *ctx)
         if (s->walls[k].mass > 0) r->row[c++] = sand_sim_wall(sim, (size_t)k)->travel;
     if (s->observers & SAND_OBS_CONTACTS) r->row[c++] = (double)sand_sim_contact_count(sim);
     if (s->observers & SAND_OBS_FILLING) r->row[c++] = run_filling(r, sim);
+    if (s->observers & SAND_OBS_BOX) {   /* dyn/cm^2 to Pa: 0.1 */
+        sand_box_state b;
+        int rc = sand_sim_box(sim, &b);
+        if (rc) return -rc;
+        for (int k = 0; k < 3; k++) r->row[c++] = b.length[k];
+        r->row[c++] = 0.1 * b.pressure;
+        r->row[c++] = 0.1 * b.pressure_kin;
+        r->row[c++] = b.filling;
+    }
     if (sand_csv_row(r->fp[RUN_SERIES], r->ncol, r->row)) return -run_write_error(r, RUN_SERIES);
     r->t_last_row = r->row[0];
     return 0;
@@ -804,15 +814,24 @@ static int run_main(scene_run *r, sand_sim *sim, int resume)
         if (s->walls[q].mass > 0) { cols[c++] = travel_cols[q]; driven = 1; }
     if (s->observers & SAND_OBS_CONTACTS) cols[c++] = "contacts";
     if (s->observers & SAND_OBS_FILLING) cols[c++] = "filling_factor";
+    if (s->observers & SAND_OBS_BOX) {
+        static const char *const box_cols[] = {"box_length_x_cm", "box_length_y_cm", "box_length_z_cm",
+                                               "pressure_Pa", "pressure_kin_Pa", "box_filling_factor"};
+        for (int q = 0; q < 6; q++) cols[c++] = box_cols[q];
+    }
     r->ncol = c;
     r->row = calloc((size_t)c, sizeof *r->row);
     if (!r->row) { rc = sand_error(SAND_ENOMEM, "out of memory"); goto out; }
-    char what[512];
+    char what[1024];
     snprintf(what, sizeof what, "time series (dt %.6g s, %.6g steps per period of the %s mode, %.6g s, the fastest "
-                                "enabled; F_wall: force of the grains pushing wall k outwards%s)", sand_sim_dt(sim),
+                                "enabled; F_wall: force of the grains pushing wall k outwards%s%s)", sand_sim_dt(sim),
              sand_sim_steps_per_period(sim), sand_mode_name(sand_sim_dt_mode(sim)), sand_sim_min_period(sim),
              driven ? "; u_wall: a driven wall's travel towards the grains since t = 0, its applied force's work "
-                      "= force x u_wall" : "");
+                      "= force x u_wall" : "",
+             s->observers & SAND_OBS_BOX ? "; pressure = (sum m v^2 + sum_contacts f . d) / (3V), the virial of "
+                                           "the grain pairs (d the minimum image) and the kinetic term of the "
+                                           "peculiar velocities, pressure_kin; box_filling_factor = grain volume / "
+                                           "V, V the box's" : "");
     if (!run_open(r, RUN_SERIES, resume)) { rc = SAND_EIO; goto out; }
     if (!resume && sand_csv_header(r->fp[RUN_SERIES], &r->info, what, c, cols)) {
         rc = run_write_error(r, RUN_SERIES);

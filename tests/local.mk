@@ -52,7 +52,7 @@ tests_test_periodic_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-periodic
 # The shrinking periodic box and its virial pressure (issue 14, item 2).
 check_PROGRAMS += tests/test-box-shrink
-tests_test_box_shrink_LDADD = $(TAP_LDADD)
+tests_test_box_shrink_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
 tests_test_box_shrink_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-box-shrink
 # Its 2-thread run: threads that sleep at a barrier, not spin (spinning on

@@ -277,14 +277,49 @@ static void limits_test(void)
     sand_sim_free(s);
 }
 
+/* ------------------------------------------------------------------ */
+/* The scene: box.strain_rate reaches the engine; the built-in
+ * box-compress builds; bad combinations name their field. */
+static void scene_test(void)
+{
+    sand_scene sc;
+    sand_sim *s = NULL;
+    int rc = sand_scene_open(&sc, "box-compress", NULL, 0);
+    if (!rc) rc = sand_scene_build(&sc, &s);
+    if (!rc) rc = sand_sim_prepare(s);
+    sand_box_state b = {0};
+    if (!rc) rc = sand_sim_box(s, &b);
+    tap_ok(!rc && s->box_rate == sc.box.strain_rate && sc.box.strain_rate > 0 && sand_sim_contact_count(s) > 0,
+           "box-compress: the scene's strain rate in the engine, phi %.4f, %zu contacts (%s)", b.filling,
+           s ? sand_sim_contact_count(s) : 0, rc ? sand_errmsg() : "ok");
+    sand_sim_free(s);
+    static const struct { const char *scene, *sets[3], *field; } bad[] = {
+        {"chain50", {"box.strain_rate=1e3"}, "field 'box.strain_rate': a shrinking box needs periodic axes"},
+        {"cake-compress-plane", {"box.periodic=[\"x\"]", "box.length_x=1", "box.strain_rate=1e3"},
+         "field 'box.strain_rate': a shrinking box takes no walls"},
+        {"chain50", {"observers=[\"box\"]"}, "field 'observers': \"box\" (the pressure of a volume) needs x, y and z"},
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
+        int n = bad[k].sets[2] ? 3 : bad[k].sets[1] ? 2 : 1;
+        s = NULL;
+        rc = sand_scene_open(&sc, bad[k].scene, bad[k].sets, n);
+        if (!rc) rc = sand_scene_build(&sc, &s);
+        const char *msg = rc ? sand_errmsg() : "";
+        tap_ok(rc == SAND_EINVAL && strstr(msg, bad[k].field) && !strchr(msg, '\n'), "%s --set %s: %s",
+               bad[k].scene, bad[k].sets[n - 1], rc ? msg : "accepted");
+        sand_sim_free(s);
+    }
+}
+
 int main(void)
 {
-    tap_plan(21);
+    tap_plan(25);
     MUST(sand_material_preset("silica", &silica));
     gas_test();
     pair_test();
     crystal_test();
     checkpoint_test();
     limits_test();
+    scene_test();
     return tap_done();
 }
