@@ -13,7 +13,7 @@ same_set() {
     [ "$(ls -A "$1" | tr '\n' ' ')" = "$(ls -A "$2" | tr '\n' ' ')" ] || return 1
     for f in "$1"/*; do cmp -s "$f" "$2/$(basename "$f")" || return 1; done
 }
-echo "1..10"
+echo "1..12"
 
 # A cake pushed fast (contacts made, broken and slipping all the while, so
 # that slip episodes are open at every checkpoint), every output on: the
@@ -112,5 +112,24 @@ cp "$TMP/ck.saved" "$CK"
 "$SAND" run --resume "$TMP/D" --quiet >/dev/null 2>"$TMP/e"; rc=$?
 check "the checkpoint put back resumes (exit $rc), as the uninterrupted run" \
     sh -c "test $rc -eq 0 && for f in '$TMP'/A/*; do cmp -s \"\$f\" '$TMP/D/'\$(basename \"\$f\") || exit 1; done"
+
+# The shrinking periodic box (issue 14): its lengths, the lengths at the
+# last rebuild and the last virial are state; killed mid-shrink and
+# resumed, the series (box lengths, pressure, W_box) is the same bytes.
+SETB="--set time.duration=2e-6 --set output.csv_interval=2e-8 --set output.checkpoint_interval=2e-7"
+# shellcheck disable=SC2086
+"$SAND" run box-compress $SETB --out "$TMP/E" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+# shellcheck disable=SC2086
+"$SAND" run box-compress $SETB --out "$TMP/F" --quiet >/dev/null 2>&1 &
+pid=$!
+wait_for "$TMP/F/.sand-partial/checkpoint" $pid 60
+sleep 0.3
+kill -KILL $pid 2>/dev/null
+wait $pid 2>/dev/null
+killed=$(test -e "$TMP/F/.sand-partial/checkpoint" && echo yes)
+"$SAND" run --resume "$TMP/F" --quiet >/dev/null 2>"$TMP/e2"; rc2=$?
+check "box-compress killed mid-shrink (${killed:-no checkpoint}) and resumed: exit $rc, $rc2 ($(head -c 120 "$TMP/e2"))" \
+    sh -c "test '$killed' = yes && test $rc -eq 0 && test $rc2 -eq 0"
+check "... its files are the uninterrupted run's, byte for byte ($(ls "$TMP/F" | tr '\n' ' '))" same_set "$TMP/E" "$TMP/F"
 
 test "$failed" -eq 0
