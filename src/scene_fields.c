@@ -396,8 +396,8 @@ void sand_scene_field_keys(const char *g, size_t glen, int kind, char *buf, size
 void sand_scene_fmt_double(char *buf, size_t len, double x)
 {
     for (int prec = 1; prec <= 17; prec++) {
-        snprintf(buf, len, "%.*g", prec, x);
-        if (strtod(buf, NULL) == x) break;
+        int w = snprintf(buf, len, "%.*g", prec, x);
+        if (w < 0 || strtod(buf, NULL) == x) break;
     }
     char *e = strchr(buf, 'e');
     if (e && fabs(x) >= 1e-2 && fabs(x) < 1e7) {
