@@ -15,6 +15,7 @@
 #include "checkpoint.h"
 #include "tap.h"
 #include "must.h"
+#include "box.h"
 
 static sand_material silica;
 static const double r = 0.6e-4;
@@ -28,14 +29,6 @@ static const double r = 0.6e-4;
         tap_close(g_, w_, (rtol), m_);                                                                         \
     } while (0)
 
-static uint64_t rng_state = 88172645463325252ULL;
-static double urand(void)
-{
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 7;
-    rng_state ^= rng_state << 17;
-    return (double)(rng_state >> 11) * 0x1p-53;
-}
 
 /* ------------------------------------------------------------------ */
 /* An ideal gas: 27 grains on a coarse lattice, far apart, each with a
@@ -47,7 +40,7 @@ static void gas_test(void)
     sand_sim *s = MUST_PTR(sand_sim_alloc(&silica));
     MUST(sand_sim_set_periodic(s, 7, L, lo));
     MUST(sand_sim_set_strain_rate(s, rate));
-    rng_state = 7;
+    box_rng = 7;
     for (int a = 0; a < 3; a++)
         for (int b = 0; b < 3; b++)
             for (int c = 0; c < 3; c++) {
@@ -129,24 +122,7 @@ static double crystal_rate(void)
 
 static sand_sim *crystal_sim(int threads, double rate)
 {
-    sand_pair p;
-    MUST(sand_pair_init(&p, &silica, r, r));
-    sand_grains g;
-    sand_grains_init(&g);
-    MUST(sand_build_ccp(&g, &silica, r, 6, 6, 4, 0));
-    double a = sqrt(2.0) * (2 * r - p.delta0), L[3] = {6 * a, 6 * a, 4 * a}, lo[3] = {-a / 4, -a / 4, -a / 4};
-    sand_sim *s = MUST_PTR(sand_sim_alloc(&silica));
-    MUST(sand_sim_set_periodic(s, 7, L, lo));
-    MUST(sand_sim_set_threads(s, threads));
-    MUST(sand_sim_set_strain_rate(s, rate));
-    rng_state = 12345;
-    for (size_t i = 0; i < g.n; i++) {
-        double v[3] = {20 * (urand() - 0.5), 20 * (urand() - 0.5), 20 * (urand() - 0.5)};
-        MUST_INDEX(sand_sim_add_grain(s, g.x[i], v, NULL, g.r[i]));
-    }
-    sand_grains_free(&g);
-    MUST(sand_sim_prepare(s));
-    return s;
+    return box_crystal(&silica, r, 20, threads, rate);
 }
 
 static void crystal_test(void)
@@ -299,16 +275,8 @@ static void scene_test(void)
          "field 'box.strain_rate': a shrinking box takes no walls"},
         {"chain50", {"observers=[\"box\"]"}, "field 'observers': \"box\" (the pressure of a volume) needs x, y and z"},
     };
-    for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
-        int n = bad[k].sets[2] ? 3 : bad[k].sets[1] ? 2 : 1;
-        s = NULL;
-        rc = sand_scene_open(&sc, bad[k].scene, bad[k].sets, n);
-        if (!rc) rc = sand_scene_build(&sc, &s);
-        const char *msg = rc ? sand_errmsg() : "";
-        tap_ok(rc == SAND_EINVAL && strstr(msg, bad[k].field) && !strchr(msg, '\n'), "%s --set %s: %s",
-               bad[k].scene, bad[k].sets[n - 1], rc ? msg : "accepted");
-        sand_sim_free(s);
-    }
+    for (size_t k = 0; k < sizeof bad / sizeof *bad; k++)
+        box_scene_refused(bad[k].scene, bad[k].sets, bad[k].sets[2] ? 3 : bad[k].sets[1] ? 2 : 1, bad[k].field);
 }
 
 int main(void)

@@ -19,6 +19,7 @@
 #include "checkpoint.h"
 #include "tap.h"
 #include "must.h"
+#include "box.h"
 
 static sand_material silica;
 static const double r = 0.6e-4;
@@ -373,14 +374,6 @@ static void spring_test(int plane)
 /* The neighbour search finds the pairs a direct minimum-image search
  * finds.                                                               */
 
-static uint64_t rng_state = 88172645463325252ULL;
-static double urand(void)
-{
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 7;
-    rng_state ^= rng_state << 17;
-    return (double)(rng_state >> 11) * 0x1p-53;
-}
 
 /* Pairs (user indices, i < j) within r_i + r_j + skin by the minimum
  * image, over all pairs; and those of the engine's lists. */
@@ -501,34 +494,17 @@ static void search_test(unsigned axes, int big)
 
 static void crystal_run(int threads, double (*x)[3], size_t *n, double *dP)
 {
-    sand_pair p;
-    MUST(sand_pair_init(&p, &silica, r, r));
-    sand_grains g;
-    sand_grains_init(&g);
-    MUST(sand_build_ccp(&g, &silica, r, 6, 6, 4, 0));
-    /* the fcc block fills the box: a lattice constant a, 6 x 6 x 4 cells,
-     * the box shifted by a/4 so no grain lies on its face */
-    double a = sqrt(2.0) * (2 * r - p.delta0), L[3] = {6 * a, 6 * a, 4 * a}, lo[3] = {-a / 4, -a / 4, -a / 4};
-    sand_sim *s = MUST_PTR(sand_sim_alloc(&silica));
-    MUST(sand_sim_set_periodic(s, 7, L, lo));
-    MUST(sand_sim_set_threads(s, threads));
-    rng_state = 12345;
-    for (size_t i = 0; i < g.n; i++) {
-        double v[3] = {200 * (urand() - 0.5), 200 * (urand() - 0.5), 200 * (urand() - 0.5)};
-        MUST_INDEX(sand_sim_add_grain(s, g.x[i], v, NULL, g.r[i]));
-    }
-    MUST(sand_sim_prepare(s));
+    sand_sim *s = box_crystal(&silica, r, 200, threads, 0);
     size_t nc0 = sand_sim_contact_count(s);
     double P0[3], P[3], sc;
     momentum(s, P0, &sc);
     for (int k = 0; k < 300; k++) MUST(sand_sim_step(s));
     momentum(s, P, NULL);
     *dP = fmax(fabs(P[0] - P0[0]), fmax(fabs(P[1] - P0[1]), fabs(P[2] - P0[2]))) / sc;
-    *n = g.n;
-    for (size_t i = 0; i < g.n; i++) memcpy(x[i], sand_sim_grain(s, i)->x, sizeof x[i]);
+    *n = sand_sim_grain_count(s);
+    for (size_t i = 0; i < *n; i++) memcpy(x[i], sand_sim_grain(s, i)->x, sizeof x[i]);
     if (threads == 1)
-        tap_ok(nc0 == 6 * g.n, "a periodic fcc crystal of %zu grains: 12 contacts per grain, %zu in all", g.n, nc0);
-    sand_grains_free(&g);
+        tap_ok(nc0 == 6 * *n, "a periodic fcc crystal of %zu grains: 12 contacts per grain, %zu in all", *n, nc0);
     sand_sim_free(s);
 }
 
@@ -633,16 +609,8 @@ static void scene_test(void)
         {"cake-compress", {"box.periodic=[\"y\"]", "box.length_y=1e-3"}, "field 'walls[0].radius'"},
         {"cake-compress-plane", {"box.periodic=[\"z\"]", "box.length_z=1e-3"}, "field 'walls[0].at'"},
     };
-    for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
-        int n = bad[k].sets[1] ? 2 : 1;
-        s = NULL;
-        rc = sand_scene_open(&sc, bad[k].scene, bad[k].sets, n);
-        if (!rc) rc = sand_scene_build(&sc, &s);
-        const char *msg = rc ? sand_errmsg() : "";
-        tap_ok(rc == SAND_EINVAL && strstr(msg, bad[k].field) && !strchr(msg, '\n'), "%s --set %s: %s",
-               bad[k].scene, bad[k].sets[n - 1], rc ? msg : "accepted");
-        sand_sim_free(s);
-    }
+    for (size_t k = 0; k < sizeof bad / sizeof *bad; k++)
+        box_scene_refused(bad[k].scene, bad[k].sets, bad[k].sets[1] ? 2 : 1, bad[k].field);
 }
 
 int main(void)
