@@ -184,20 +184,25 @@ static void state_save(sand_law_state *q, const sim_contact *c)
     q->t_made = c->pub.t_made;
 }
 
+/* A body as a grain of the scratch. */
+static void load_grain(const sand_law *law, sand_grain *g, const sand_law_body *b)
+{
+    memcpy(g->x, b->x, sizeof g->x);
+    memcpy(g->v, b->v, sizeof g->v);
+    memcpy(g->w, b->w, sizeof g->w);
+    g->r = law->r[b->type];
+    g->m = law->m[b->type];
+    g->I = law->I[b->type];
+    g->type = law->idx[b->type];
+}
+
 /* Load bodies i (grain 0) and j (grain 1, or wall 0) into the scratch. */
 static int load_pair(sand_law *law, const sand_law_body *i, const sand_law_body *j)
 {
     sand_sim *s = &law->s;
     int wall = law->is_wall[j->type];
-    sand_grain *gi = &law->g[0];
     memset(law->g, 0, sizeof law->g);
-    memcpy(gi->x, i->x, sizeof gi->x);
-    memcpy(gi->v, i->v, sizeof gi->v);
-    memcpy(gi->w, i->w, sizeof gi->w);
-    gi->r = law->r[i->type];
-    gi->m = law->m[i->type];
-    gi->I = law->I[i->type];
-    gi->type = law->idx[i->type];
+    load_grain(law, &law->g[0], i);
     s->wnb_start[0] = 0;
     s->nb_start[0] = 0;
     if (wall) {
@@ -215,14 +220,7 @@ static int load_pair(sand_law *law, const sand_law_body *i, const sand_law_body 
         s->wnb_i[0] = 0;
         s->wnb_c[0] = -1;
     } else {
-        sand_grain *gj = &law->g[1];
-        memcpy(gj->x, j->x, sizeof gj->x);
-        memcpy(gj->v, j->v, sizeof gj->v);
-        memcpy(gj->w, j->w, sizeof gj->w);
-        gj->r = law->r[j->type];
-        gj->m = law->m[j->type];
-        gj->I = law->I[j->type];
-        gj->type = law->idx[j->type];
+        load_grain(law, &law->g[1], j);
         s->n = 2; s->nw = 0;
         s->nb_start[1] = 1;
         s->nb_start[2] = 1;
