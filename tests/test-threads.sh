@@ -24,11 +24,12 @@ echo "1..6"
 
 # 864 grains of a CCP block hit by a kinematic wall grain at 5 m/s (the
 # driven wall of sound-ccp-wallgrain made kinematic: no mass, no force):
-# thousands of contacts made and broken (every path of the step), and
+# thousands of contacts made, broken and slipping (every path of the step), and
 # above the size from which the loops run in parallel (SIM_PARALLEL_MIN, 512).
 SCENE=sound-ccp-wallgrain
 SET="--set geometry.nx=6 --set geometry.ny=6 --set geometry.nz=6
  --set walls[0].mass=0 --set walls[0].force=0 --set walls[0].speed=500
+ --set output.event_kinds=[\"made\",\"broken\",\"roll\",\"slide\",\"twist\"]
  --set time.duration=6e-8 --set output.csv_interval=2e-9 --quiet"
 # threads that sleep at a barrier: the machine may be busy (make -j)
 OMP_WAIT_POLICY=passive
@@ -38,9 +39,10 @@ for t in 1 2 3; do
     OMP_NUM_THREADS=$t "$SAND" run $SCENE $SET --out "$TMP/t$t" >/dev/null 2>"$TMP/e$t"
     echo "# $t thread(s): exit $?"
 done
-ev=$(grep -c ',broken,\|,slide,' "$TMP/t1/events.csv" 2>/dev/null)
-check "one thread: the run writes its files, $ev breaks and slides" \
-    sh -c "test -s '$TMP/t1/series.csv' && test ${ev:-0} -gt 500"
+nb=$(grep -c ',broken,' "$TMP/t1/events.csv" 2>/dev/null)
+ns=$(grep -c ',slide,' "$TMP/t1/events.csv" 2>/dev/null)
+check "one thread: the run writes its files, $nb breaks and $ns slides" \
+    sh -c "test -s '$TMP/t1/series.csv' && test ${nb:-0} -gt 500 && test ${ns:-0} -gt 500"
 if [ -z "${OPENMP_CFLAGS:-}" ]; then
     ok "# SKIP built without OpenMP: 2 threads"
     ok "# SKIP built without OpenMP: 3 threads"
