@@ -356,23 +356,27 @@ def fig_compression_studies(res, data_dir, outdir):
 
 def fig_bench(path, outdir):
     """ns per grain-step against N from make bench (results/bench.csv): sand
-    on 1 and 2 threads, LAMMPS on 1 and 2 ranks, per aggregate."""
+    on 1 and 2 threads beside LAMMPS on 1 and 2 ranks (the rows with a
+    LAMMPS figure, timed side by side), and sand's cost against N (the rows
+    without, timed apart: a separate line, never joined to the others)."""
     rows = read(path)
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
     for system, mark in [("pca", "o"), ("sc", "s")]:
         for th, ls in [("1", "-"), ("2", "--")]:
             r = sorted((row for row in rows if row["system"] == system and row["threads"] == th),
                        key=lambda row: num(row["grains"]))
-            if not r:
-                continue
-            n = [num(row["grains"]) for row in r]
-            ax.plot(n, [num(row["sand_ns_per_grain_step"]) for row in r], ls, marker=mark, color="C0",
-                    label="sand %s, %s thread%s" % (system, th, "s" if th != "1" else ""))
-            lm = [(a, num(row["lammps_ns_per_grain_step"])) for a, row in zip(n, r)
-                  if row["lammps_ns_per_grain_step"]]
-            if lm:
-                ax.plot([a for a, _ in lm], [b for _, b in lm], ls, marker=mark, color="C3", mfc="none",
-                        label="LAMMPS %s, %s rank%s" % (system, th, "s" if th != "1" else ""))
+            side = [row for row in r if row["lammps_ns_per_grain_step"]]
+            alone = [row for row in r if not row["lammps_ns_per_grain_step"]]
+            plural = "s" if th != "1" else ""
+            if side:
+                n = [num(row["grains"]) for row in side]
+                ax.plot(n, [num(row["sand_ns_per_grain_step"]) for row in side], ls, marker=mark, color="C0",
+                        label="sand %s, %s thread%s, beside LAMMPS" % (system, th, plural))
+                ax.plot(n, [num(row["lammps_ns_per_grain_step"]) for row in side], ls, marker=mark, color="C3",
+                        mfc="none", label="LAMMPS %s, %s rank%s" % (system, th, plural))
+            if alone:
+                ax.plot([num(row["grains"]) for row in alone], [num(row["sand_ns_per_grain_step"]) for row in alone],
+                        ls, marker=mark, color="C2", label="sand %s, %s thread%s, cost against N" % (system, th, plural))
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("grains N")
