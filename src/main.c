@@ -14,7 +14,7 @@ static void usage(FILE *fp)
             "Usage: sand list\n"
             "   or: sand fields\n"
             "   or: sand show SCENE|FILE [--set KEY=VALUE ...]\n"
-            "   or: sand run SCENE|FILE [--set KEY=VALUE ...] [--out DIR] [--quiet]\n"
+            "   or: sand run SCENE|FILE [--set KEY=VALUE ...] [--out DIR] [--reuse] [--quiet]\n"
             "   or: sand run --resume DIR [--quiet]\n"
             "   or: sand export-lammps SCENE|FILE DIR [--set KEY=VALUE ...]\n"
             "   or: sand --help | --version\n"
@@ -45,6 +45,8 @@ static void usage(FILE *fp)
             "                    replacing an earlier run's\n"
             "  --resume DIR      continue the unfinished run in DIR from its checkpoint\n"
             "                    (scene fields output.checkpoint_interval, checkpoint_wall)\n"
+            "  --reuse           if DIR holds this very run, finished (the same resolved\n"
+            "                    scene and version: its run id), do not repeat it\n"
             "  --quiet           no progress line (shown only when stderr is a terminal)\n"
             "  --help            this text\n"
             "  --version         the version\n"
@@ -165,7 +167,7 @@ static int sand_main(int argc, char **argv)
     }
     const char *scene = NULL, *out = NULL, *resume = NULL;
     const char **sets = calloc((size_t)argc, sizeof *sets);
-    int n_sets = 0, quiet = 0;
+    int n_sets = 0, quiet = 0, reuse = 0;
     if (!sets) return 1;
     for (int k = 2; k < argc; k++) {
         const char *a = argv[k];
@@ -189,6 +191,8 @@ static int sand_main(int argc, char **argv)
             out = a + 6;
         } else if (strcmp(a, "--quiet") == 0 && run) {
             quiet = 1;
+        } else if (strcmp(a, "--reuse") == 0 && run) {
+            reuse = 1;
         } else if (strcmp(a, "--help") == 0) {
             usage(stdout);
             free(sets);
@@ -205,9 +209,9 @@ static int sand_main(int argc, char **argv)
             return 2;
         }
     }
-    if (resume && (out || (n_sets && !scene))) {
+    if (resume && (out || reuse || (n_sets && !scene))) {
         fprintf(stderr, "sand run: --resume DIR continues the run in DIR as it was set up: %s\n",
-                out ? "no --out with it" : "no --set without its scene");
+                out ? "no --out with it" : reuse ? "no --reuse with it" : "no --set without its scene");
         free(sets);
         return 2;
     }
@@ -235,6 +239,10 @@ static int sand_main(int argc, char **argv)
     if (resume) snprintf(dir, sizeof dir, "%s", resume);
     else if (out) snprintf(dir, sizeof dir, "%s", out);
     else snprintf(dir, sizeof dir, "sand-out/%s", s.name);
+    if (reuse && sand_scene_done(&s, dir)) {
+        if (!quiet) fprintf(stderr, "sand run %s: %s holds this run, finished; not repeated (--reuse)\n", s.name, dir);
+        return 0;
+    }
     catch_signals();
     sand_run_opts opt = {!quiet && isatty(STDERR_FILENO), signalled, NULL, resume != NULL};
     rc = sand_scene_run(&s, dir, &opt);

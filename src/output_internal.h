@@ -61,6 +61,9 @@ SAND_INTERNAL int sand_outset_sync(sand_outset *o, long long *lengths);
  * the manifest, remove what the earlier manifest named and this run did
  * not write, remove the stage, unlock. On failure nothing is moved. */
 SAND_INTERNAL int sand_outset_commit(sand_outset *o, const char *scene);
+/* Whether DIR holds the finished run `run` (its manifest names it and
+ * every file it lists is there). */
+SAND_INTERNAL int sand_outset_done(const char *dir, const char *run);
 /* Close every file, remove the stage unless keep (a checkpoint to resume
  * from), unlock. */
 SAND_INTERNAL void sand_outset_abort(sand_outset *o, int keep);

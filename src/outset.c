@@ -270,6 +270,27 @@ static int manifest_read(const sand_outset *o, char (**names)[64])
     return n;
 }
 
+/* Whether DIR holds the finished run `run`: its manifest names that run
+ * and every file it lists is a regular file there. */
+int sand_outset_done(const char *dir, const char *run)
+{
+    char p[SAND_SCENE_PATH_MAX + 64], line[512], want[64];
+    if (path_join(p, sizeof p, dir, MANIFEST)) return 0;
+    FILE *fp = fopen(p, "r");
+    if (!fp) return 0;
+    snprintf(want, sizeof want, ": the files of run %s ", run);
+    int ok = fgets(line, sizeof line, fp) && strstr(line, want), n = 0;
+    while (ok && fgets(line, sizeof line, fp)) {
+        line[strcspn(line, "\r\n")] = '\0';
+        if (line[0] == '#' || !plain_name(line)) continue;
+        struct stat st;
+        ok = !path_join(p, sizeof p, dir, line) && stat(p, &st) == 0 && S_ISREG(st.st_mode);
+        n++;
+    }
+    fclose(fp);
+    return ok && n > 0;
+}
+
 /* Whether the set holds a file of this name. */
 static int outset_has(const sand_outset *o, const char *name)
 {

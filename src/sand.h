@@ -1147,6 +1147,11 @@ typedef struct sand_run_opts {
     int resume;                   /* continue the unfinished run in dir */
 } sand_run_opts;
 int sand_scene_run(const sand_scene *s, const char *dir, const sand_run_opts *opt);
+/* Whether dir holds a finished run of this very scene: its manifest
+ * names the run id s would get (a hash of the resolved scene and the
+ * version) and every file it lists is there. sand run --reuse and the
+ * studies measure such a run instead of repeating it. */
+int sand_scene_done(const sand_scene *s, const char *dir);
 /* The scene of the unfinished run in dir (its checkpoint's), to resume. */
 int sand_scene_open_unfinished(sand_scene *s, const char *dir);
 /* The response observer as the scene defines it (observer "response"):

@@ -1022,6 +1022,16 @@ int sand_scene_run(const sand_scene *s, const char *dir, const sand_run_opts *op
     return run_scene(s, dir, opt, opt && opt->resume, NULL);
 }
 
+int sand_scene_done(const sand_scene *s, const char *dir)
+{
+    char *text = NULL, id[20];
+    size_t len = 0;
+    if (run_scene_text(s, &text, &len)) { free(text); return 0; }
+    run_id(s, text, len, id);
+    free(text);
+    return sand_outset_done(dir, id);
+}
+
 int sand_scene_open_unfinished(sand_scene *s, const char *dir)
 {
     char path[SAND_SCENE_PATH_MAX + 64];

@@ -4,14 +4,15 @@
 # run's set, stale files included; every file names the run; a disk that
 # fills names the file and errno (exit 1); one run at a time per
 # directory; signals stop a run cleanly, in the builders and readers too,
-# and what a killed run leaves is removed by the next run.
+# and what a killed run leaves is removed by the next run; --reuse leaves
+# a finished run of the same scene as it is and repeats any other.
 set -u
 NAME=outputs
 . "${top_srcdir:-.}/tests/tap.sh"
 run() { "$SAND" run "$@" --quiet >/dev/null 2>"$TMP/e"; }
 # What a directory holds, hidden files too, with each file's checksum.
 state() { (cd "$1" && find . -type f | LC_ALL=C sort | xargs cksum) 2>/dev/null; }
-echo "1..13"
+echo "1..17"
 
 # --- a failed commit leaves the earlier run's files as they were --------
 O="$TMP/o"
@@ -22,6 +23,27 @@ state "$O" >"$TMP/after"
 check "a directory where events.csv goes: exit 1, nothing of this run committed, the earlier files untouched ($(head -c 150 "$TMP/e"))" \
     sh -c "test $rc -eq 1 && grep -q 'events.csv: is a directory, not a file: nothing of this run was written' '$TMP/e' && cmp -s '$TMP/before' '$TMP/after'"
 rmdir "$O/events.csv"
+
+# --- --reuse: the same finished run is not repeated; any other is --------
+R="$TMP/reuse"
+run pair-flat --set time.duration=2e-8 --out "$R"
+state "$R" >"$TMP/r0"
+"$SAND" run pair-flat --set time.duration=2e-8 --out "$R" --reuse >/dev/null 2>"$TMP/e"; rc=$?
+state "$R" >"$TMP/r0b"
+check "--reuse on the same scene: exit 0, 'not repeated', every file as it was ($(head -c 120 "$TMP/e"))" \
+    sh -c "test $rc -eq 0 && grep -q 'holds this run, finished; not repeated' '$TMP/e' && cmp -s '$TMP/r0b' '$TMP/r0'"
+run pair-flat --set time.duration=3e-8 --out "$R" --reuse; rc=$?
+state "$R" >"$TMP/r1"
+check "--reuse on another scene (another duration): it runs, a new run id (exit $rc)" \
+    sh -c "test $rc -eq 0 && ! cmp -s '$TMP/r1' '$TMP/r0' && ! grep -q 'not repeated' '$TMP/e'"
+rm "$R/series.csv"
+run pair-flat --set time.duration=3e-8 --out "$R" --reuse; rc=$?
+state "$R" >"$TMP/r2"
+check "--reuse with a file the manifest names missing: the run is repeated, the set whole again (exit $rc)" \
+    sh -c "test $rc -eq 0 && cmp -s '$TMP/r2' '$TMP/r1'"
+"$SAND" run --resume "$R" --reuse >/dev/null 2>"$TMP/e"; rc=$?
+check "--resume with --reuse is refused (exit $rc: $(head -c 100 "$TMP/e"))" \
+    sh -c "test $rc -eq 2 && grep -q 'no --reuse with it' '$TMP/e'"
 
 # --- a rerun replaces the set: no stale events.csv or frames.xyz --------
 run pair-flat --set time.duration=2e-8 --set output.xyz_interval=1e-8 --out "$O"

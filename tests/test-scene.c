@@ -2,10 +2,12 @@
  * overrides, the round trip through the printer, and one-line errors
  * that name file:line and the field for every kind of bad input. */
 #include "config.h"
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "sand.h"
 #include "tap.h"
 
@@ -531,11 +533,35 @@ static void test_safe_names(void)
            "a file name that gives no safe name asks for name: %s", sand_errmsg());
 }
 
+/* sand_scene_done: a finished run of the very scene, and only that. */
+static void test_scene_done(void)
+{
+    char dir[] = "/tmp/sand-test-done-XXXXXX";
+    if (!mkdtemp(dir)) tap_bail("mkdtemp: %s", strerror(errno));
+    sand_scene s, t;
+    const char *a[] = {"time.duration=2e-8"}, *b[] = {"time.duration=3e-8"};
+    int rc = sand_scene_open(&s, "pair-flat", a, 1);
+    if (!rc) rc = sand_scene_open(&t, "pair-flat", b, 1);
+    tap_ok(rc == SAND_OK && !sand_scene_done(&s, dir), "an empty directory holds no finished run");
+    rc = sand_scene_run(&s, dir, NULL);
+    tap_ok(rc == SAND_OK && sand_scene_done(&s, dir) && !sand_scene_done(&t, dir),
+           "after the run: done for its scene, not for another duration");
+    char p[128];
+    snprintf(p, sizeof p, "%s/series.csv", dir);
+    tap_ok(remove(p) == 0 && !sand_scene_done(&s, dir), "a file the manifest names gone: not done");
+    static const char *const files[] = {"scene.cfg", "events.csv", "manifest.txt", "frames.xyz"};
+    for (size_t k = 0; k < sizeof files / sizeof *files; k++) {
+        snprintf(p, sizeof p, "%s/%s", dir, files[k]);
+        remove(p);
+    }
+    rmdir(dir);
+}
+
 int main(void)
 {
     const char *top = getenv("top_srcdir");
     snprintf(srcdir, sizeof srcdir, "%s", top ? top : ".");
-    tap_plan(4 + 9 + 8 + 10 + 1 + 4 + 5 + 8 + 10 + 6 + 3 + 4);
+    tap_plan(4 + 9 + 8 + 10 + 1 + 4 + 5 + 8 + 10 + 6 + 3 + 4 + 3);
     test_builtins_round_trip();
     test_values_and_defaults();
     test_overrides();
@@ -548,5 +574,6 @@ int main(void)
     test_file_edges();
     test_unknown_keys_first();
     test_safe_names();
+    test_scene_done();
     return tap_done();
 }

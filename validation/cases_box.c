@@ -49,7 +49,7 @@ typedef struct val_box {
     val_lab lab_fit;
     double energy, work;
     double cpu;
-    int rc;
+    int rc, reused;              /* reused: the finished run found in dir was read */
     char msg[512], cmd[1400];
 } val_box;
 
@@ -129,7 +129,7 @@ static int val_box_run(const val_scene *vs, const char *dir, val_box *m)
         }
     }
     val_table c = {0}, t = {0};
-    if (!rc) rc = val_compress_tables(vs, dir, &c, &t);
+    if (!rc) rc = val_compress_tables(vs, dir, &c, &t, &m->reused);
     if (!rc) rc = box_measure(&c, m);
     if (!rc) val_series_energy(&t, "W_box_erg", &m->energy, &m->work);
     val_table_free(&c);
@@ -322,8 +322,10 @@ static struct {
     int have;
 } st;
 
-/* One run kept whole but its bulky files: its compression.csv stays in
- * studies/box-<variant>-<seed>/ for the report. */
+/* One run, kept whole in studies/box-<variant>-<seed>/ (its compression.csv
+ * for the report; ~1 MB, no frames or events): a later make studies, or
+ * the same run made by hand beforehand (sand run --out there), is read,
+ * not repeated. */
 static int study_run(val_ctx *c, long seed, double rate, val_box *m)
 {
     char variant[32];
@@ -349,8 +351,11 @@ static int study_run(val_ctx *c, long seed, double rate, val_box *m)
     val_scene_set(&vs, "output.events=false");
     char dir[1200];
     snprintf(dir, sizeof dir, "%s/box-%s-%ld", c->outdir, variant, seed);
+    val_scene_cmd(&vs, m->cmd, sizeof m->cmd);
+    fprintf(stderr, "# box %s seed %ld: %s --out %s\n", variant, seed, m->cmd, dir);
     rc = val_box_run(&vs, dir, m);
-    fprintf(stderr, "# box %s seed %ld: %s (%.0f s cpu)\n", variant, seed, rc ? m->msg : "done", m->cpu);
+    fprintf(stderr, "# box %s seed %ld: %s (%.0f s cpu)\n", variant, seed,
+            rc ? m->msg : m->reused ? "done before, read (--reuse)" : "done", m->cpu);
     if (rc) return rc;
     FILE *f = st.runs.fp;
     fprintf(f, "%s,%ld,%g,%zu,%.6g,%.6g,%.6g", variant, seed, rate, m->grains, m->L0, m->phi0, m->phi_end);
@@ -359,9 +364,6 @@ static int study_run(val_ctx *c, long seed, double rate, val_box *m)
     fprintf(f, ",%.3g,%.0f,", m->energy, m->cpu);
     val_csv_str(f, m->cmd);
     fputc('\n', f);
-    char path[1300];
-    snprintf(path, sizeof path, "%s/series.csv", dir);
-    remove(path);
     return SAND_OK;
 }
 

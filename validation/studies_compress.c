@@ -58,8 +58,11 @@ static int study_run(val_ctx *c, const char *study, const char *variant, long se
     val_scene_set(&v, "output.xyz_interval=0");
     val_scene_set(&v, "output.events=false");
     val_scene_set(&v, "output.compression_stop=1.5e4");   /* past the last pressure read, 10 kPa */
+    val_scene_cmd(&v, m->cmd, sizeof m->cmd);
+    fprintf(stderr, "# %s %s seed %ld: %s --out %s\n", study, variant, seed, m->cmd, dir);
     rc = val_compress_run(&v, dir, m);
-    fprintf(stderr, "# %s %s seed %ld: %s (%.0f s cpu)\n", study, variant, seed, rc ? m->msg : "done", m->cpu);
+    fprintf(stderr, "# %s %s seed %ld: %s (%.0f s cpu)\n", study, variant, seed,
+            rc ? m->msg : m->reused ? "done before, read" : "done", m->cpu);
     if (rc) return rc;
     FILE *f = out.runs.fp;
     fprintf(f, "%s,%s,%ld,%zu", study, variant, seed, m->grains);
@@ -86,12 +89,14 @@ static int study_run(val_ctx *c, const char *study, const char *variant, long se
         val_blocks_free(&b);
         val_table_free(&t);
     }
-    static const char *const files[] = {"compression.csv", "series.csv", "scene.cfg", "events.csv", "frames.xyz"};
-    for (size_t k = 0; k < sizeof files / sizeof *files; k++) {
+    /* a run found finished in dir (made by hand, in parallel) stays as found */
+    static const char *const files[] = {"compression.csv", "series.csv", "scene.cfg", "events.csv", "frames.xyz",
+                                        "manifest.txt"};
+    for (size_t k = 0; !m->reused && k < sizeof files / sizeof *files; k++) {
         snprintf(path, sizeof path, "%s/%s", dir, files[k]);
         remove(path);
     }
-    remove(dir);
+    if (!m->reused) remove(dir);
     return SAND_OK;
 }
 
@@ -191,35 +196,71 @@ static int st_speed(val_ctx *c, val_row *r)
     return 0;
 }
 
-/* RBD cakes between planes, like the laboratory's, at growing size. */
+/* RBD cakes between planes, like the laboratory's, at growing size, all
+ * at the paper-size cake's strain rate v/H (5 cm/s over 12.2 um): the
+ * wall speed grows with the cake's height, so the grains see the same
+ * rate of strain (the inertial number of granular rheology, rate x grain
+ * size / sqrt(P / rho), is the same at the same P) and every size runs
+ * the same simulated time. At a constant wall speed the larger cakes
+ * would be compressed more slowly, and a size effect would mix with a
+ * rate effect. */
 static int st_size(val_ctx *c, val_row *r)
 {
-    val_row_init(r, "study-compress-rbd-size", "RBD cake between planes, ~300 to ~3000 grains: filling factor at 1 kPa",
+    val_row_init(r, "study-compress-rbd-size", "RBD cake between planes, ~300 to ~3000 grains at one strain rate: "
+                 "the change of phi(1-10 kPa) from the largest but one to the largest, over the smallest's seed sd",
                  "1");
-    static const long n[] = {300, 1000, 3000};
-    double last = NAN;
-    for (int k = 0; k < 3; k++) {
+    static const struct { long n; int seeds; } size[] = {{300, 3}, {1000, 2}, {3000, 1}};
+    enum { NS = sizeof size / sizeof *size, MAXS = 3 };
+    const double side0 = 12.2e-4, v0 = 5.0;   /* the scene's: ~300 grains kept */
+    double mean[NS][VAL_COMPRESS_NP], sd0[VAL_COMPRESS_NP];
+    for (int k = 0; k < NS; k++) {
+        double f = cbrt((double)size[k].n / 300), side = side0 * f;
         val_scene vs;
         val_scene_init(&vs, "cake-compress-rbd");
-        val_scene_set(&vs, "geometry.n=%ld", n[k] * 2);   /* grown twice as high: the cut keeps the bulk */
-        /* side, cut and duration follow the size: the scene file says how */
-        double side = 12.2e-4 * cbrt((double)n[k] / 300);
+        val_scene_set(&vs, "geometry.n=%ld", size[k].n * 2);   /* grown twice as high: the cut keeps the bulk */
         val_scene_set(&vs, "geometry.side=%.6g", side);
         val_scene_set(&vs, "geometry.cut_diameter=%.6g", side);
         val_scene_set(&vs, "geometry.cut_height=%.6g", side);
-        val_scene_set(&vs, "time.duration=%.6g", 1.5 * 0.8 * side / 5.0);
+        val_scene_set(&vs, "walls[1].speed=%.6g", v0 * f);
+        val_scene_set(&vs, "time.duration=%.6g", 1.5 * 0.8 * side0 / v0);   /* the same for every size */
         char variant[32];
-        snprintf(variant, sizeof variant, "n%ld", n[k]);
-        val_compress m;
-        if (study_run(c, "study-compress-rbd-size", variant, 1, &vs, &m)) {
-            r->status = VAL_FAIL;
-            val_note(r, "%ld grains: %s", n[k], m.msg);
-            return 0;
+        snprintf(variant, sizeof variant, "n%ld", size[k].n);
+        double phi[VAL_COMPRESS_NP][MAXS];
+        size_t grains = 0;
+        for (int s = 0; s < size[k].seeds; s++) {
+            val_compress m;
+            if (study_run(c, "study-compress-rbd-size", variant, s + 1, &vs, &m)) {
+                r->status = VAL_FAIL;
+                val_note(r, "%ld grains, seed %d: %s", size[k].n, s + 1, m.msg);
+                return 0;
+            }
+            for (int q = 0; q < VAL_COMPRESS_NP; q++) phi[q][s] = m.phi[q];
+            grains += m.grains;
         }
-        val_note(r, "%zu grains: %.4g at 1 kPa, %.4g at 10 kPa, onset %.3g Pa", m.grains, m.phi[1], m.phi[3], m.onset);
-        last = m.phi[1];
+        char line[400];
+        int at = snprintf(line, sizeof line, "~%zu grains kept (%d seeds, wall %.3g cm/s):", grains / size[k].seeds,
+                          size[k].seeds, v0 * f);
+        for (int q = 0; q < VAL_COMPRESS_NP && at < (int)sizeof line; q++) {
+            double sd;
+            val_mean_sd(phi[q], size[k].seeds, &mean[k][q], &sd);
+            if (k == 0) sd0[q] = sd;
+            at += snprintf(line + at, sizeof line - at, " %.4g", mean[k][q]);
+            if (size[k].seeds > 1) at += snprintf(line + at, sizeof line - at, " +- %.2g", sd);
+            at += snprintf(line + at, sizeof line - at, " at %g kPa%s", val_compress_p[q] / 1e3,
+                           q + 1 < VAL_COMPRESS_NP ? "," : "");
+        }
+        val_note(r, "%s", line);
     }
-    r->simulated = last;
+    /* converged where the last step in size moves phi by less than the
+     * seed scatter of the smallest cake (1-10 kPa; 300 Pa is the onset's) */
+    double worst = 0;
+    for (int q = 1; q < VAL_COMPRESS_NP; q++) worst = fmax(worst, fabs(mean[NS - 1][q] - mean[NS - 2][q]) / sd0[q]);
+    r->simulated = worst;
+    r->analytic = 0;
+    r->tol = 1;
+    snprintf(r->tol_source, sizeof r->tol_source, "issue 10: converged in size where a step in size moves phi(P) "
+             "by less than the seed scatter");
+    if (!(worst < 1)) r->status = VAL_FINDING;
     return 0;
 }
 

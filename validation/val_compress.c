@@ -207,13 +207,14 @@ void val_series_energy(const val_table *t, const char *work, double *drift, doub
     *w = val_table_at(t, last, cw);
 }
 
-int val_compress_tables(const val_scene *vs, const char *dir, val_table *c, val_table *s)
+int val_compress_tables(const val_scene *vs, const char *dir, val_table *c, val_table *s, int *reused)
 {
     sand_scene sc;
     const char *sets[VAL_SCENE_MAX_SETS];
     for (int i = 0; i < vs->n; i++) sets[i] = vs->sets[i];
     int rc = sand_scene_open(&sc, vs->name, sets, vs->n);
-    if (!rc) rc = sand_scene_run(&sc, dir, NULL);
+    *reused = !rc && sand_scene_done(&sc, dir);
+    if (!rc && !*reused) rc = sand_scene_run(&sc, dir, NULL);
     char path[1200];
     snprintf(path, sizeof path, "%s/compression.csv", dir);
     if (!rc) rc = val_table_read(c, path);
@@ -229,7 +230,7 @@ int val_compress_run(const val_scene *vs, const char *dir, val_compress *m)
     val_scene_cmd(vs, m->cmd, sizeof m->cmd);
     val_table c = {0}, s = {0};
     int rc = initial_phi(vs, m);
-    if (!rc) rc = val_compress_tables(vs, dir, &c, &s);
+    if (!rc) rc = val_compress_tables(vs, dir, &c, &s, &m->reused);
     if (!rc) rc = measure_curve(&c, m);
     if (!rc) val_series_energy(&s, "W_walls_erg", &m->energy, &m->work);
     val_table_free(&c);

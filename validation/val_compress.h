@@ -26,8 +26,8 @@ typedef struct val_compress {
     size_t balance_n;
     double energy;         /* |E_total(end) - E_total(0)| / scale */
     double work;           /* the walls' work [erg] */
-    double cpu;
-    int rc;
+    double cpu;            /* of this process (a reused run's is not counted) */
+    int rc, reused;        /* reused: the finished run found in dir was read */
     char msg[512], cmd[1400];
 } val_compress;
 
@@ -39,8 +39,10 @@ void val_mean_sd(const double *x, int n, double *mean, double *sd);
  * total); w the last row's work column (W_walls_erg, W_box_erg). */
 void val_series_energy(const val_table *t, const char *work, double *drift, double *w);
 
-/* `sand run` the scene into dir and read its compression.csv and series.csv. */
-int val_compress_tables(const val_scene *vs, const char *dir, val_table *c, val_table *s);
+/* `sand run` the scene into dir and read its compression.csv and series.csv.
+ * A finished run of the very same scene already in dir (sand_scene_done:
+ * e.g. run by hand, in parallel) is read, not repeated: *reused = 1. */
+int val_compress_tables(const val_scene *vs, const char *dir, val_table *c, val_table *s, int *reused);
 
 /* `sand run` the scene into dir and measure it. */
 int val_compress_run(const val_scene *vs, const char *dir, val_compress *m);
