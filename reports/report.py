@@ -319,19 +319,20 @@ def fig_compression_studies(res, data_dir, outdir):
     study, variant = np.array(t["study"]), np.array(t["variant"])
     P, phi = t["pressure_Pa"], t["filling_factor"]
 
-    def band(ax, sel, label, color):
+    def band(ax, sel, label, color, style="-"):
         seeds = sorted(set(t["seed"][sel]))
         grid = sorted(set(np.round(np.log10(P[sel]), 2)))
         m, sd, x = [], [], []
         for g in grid:
             v = phi[sel & (np.round(np.log10(P), 2) == g)]
-            if len(v) >= max(2, len(seeds) - 1):
+            if len(v) >= (1 if len(seeds) == 1 else max(2, len(seeds) - 1)):
                 x.append(10 ** g)
                 m.append(v.mean())
-                sd.append(v.std(ddof=1))
+                sd.append(v.std(ddof=1) if len(v) > 1 else 0.0)
         x, m, sd = map(np.array, (x, m, sd))
-        ax.plot(x, m, "-", color=color, label="%s (%d seeds)" % (label, len(seeds)))
-        ax.fill_between(x, m - sd, m + sd, color=color, alpha=0.25)
+        ax.plot(x, m, style, color=color, label="%s (%d seed%s)" % (label, len(seeds), "s" * (len(seeds) > 1)))
+        if len(seeds) > 1:
+            ax.fill_between(x, m - sd, m + sd, color=color, alpha=0.2)
 
     for name, lab_, col in [("study-compress-seeds", "PCA cake, 100 um wall grains", "C0"),
                             ("study-compress-plane", "PCA cake, planes", "C1")]:
@@ -340,8 +341,8 @@ def fig_compression_studies(res, data_dir, outdir):
             band(axs[0], sel, lab_, col)
     sel = study == "study-compress-rbd-size"
     for k, v in enumerate(sorted(set(variant[sel]), key=lambda s: int(s[1:]))):
-        q = sel & (variant == v)
-        axs[0].plot(P[q], phi[q], "--", color="C%d" % (2 + k), label="RBD cake between planes, %s grown" % v[1:])
+        band(axs[0], sel & (variant == v), "RBD cake between planes, ~%s grains, one strain rate" % v[1:],
+             "C%d" % (2 + k), "--")
     axs[0].legend(fontsize=7, loc="upper left")
     axs[0].set_title("seeds, walls and cake size", fontsize=9)
     for name in ("study-compress-speed", "study-compress-model"):

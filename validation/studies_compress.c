@@ -209,7 +209,7 @@ static int st_size(val_ctx *c, val_row *r)
     val_row_init(r, "study-compress-rbd-size", "RBD cake between planes, ~300 to ~3000 grains at one strain rate: "
                  "the change of phi(1-10 kPa) from the largest but one to the largest, over the smallest's seed sd",
                  "1");
-    static const struct { long n; int seeds; } size[] = {{300, 3}, {1000, 2}, {3000, 1}};
+    static const struct { long n; int seeds; } size[] = {{300, 3}, {1000, 3}, {3000, 2}};
     enum { NS = sizeof size / sizeof *size, MAXS = 3 };
     const double side0 = 12.2e-4, v0 = 5.0;   /* the scene's: ~300 grains kept */
     double mean[NS][VAL_COMPRESS_NP], sd0[VAL_COMPRESS_NP];
