@@ -416,38 +416,44 @@ static int st_seeds(val_ctx *c, val_row *r)
 }
 
 /* Quasi-static (Kataoka et al. 2013's check): halving the strain rate
- * changes P(phi) by less than the seed-to-seed scatter. */
+ * changes P(phi) by less than the seed-to-seed scatter. Halved twice
+ * (seeds 1-3): the second step says whether the shift shrinks with the
+ * rate; the check is the first's, the scene's own rate. */
 static int st_rate(val_ctx *c, val_row *r)
 {
     val_row_init(r, "study-box-rate", "the scene's strain rate halved (seeds 1-3): the largest mean change of P at phi "
-                 "0.2-0.4 over the seed-to-seed sd", "1");
+                 "0.2-0.4 over the seed-to-seed sd; then halved again", "1");
     if (!st.have) {
         r->status = VAL_FAIL;
         val_note(r, "needs study-box-seeds first (its scatter)");
         return 0;
     }
-    enum { NS = 3 };
-    double d[BOX_NPHI][NS];
-    val_box m;
-    double rate = scene_rate();
-    for (int s = 0; s < NS; s++) {
-        if (study_run(c, s + 1, 0.5 * rate, &m)) {
-            r->status = VAL_FAIL;
-            val_note(r, "seed %d: %s", s + 1, m.msg);
-            return 0;
-        }
-        for (int k = 0; k < BOX_NPHI; k++) d[k][s] = m.P[k] - st.P[k][s];
-    }
-    double worst = 0;
+    enum { NS = 3, NH = 2 };
+    double prev[BOX_NPHI][NS], worst = 0, rate = scene_rate();
     char fails[64] = "";
-    for (int k = 1; k < BOX_NPHI; k++) {
-        double mean, sd, pm, psd;
-        val_mean_sd(d[k], NS, &mean, &sd);
-        val_mean_sd(st.P[k], BOX_NSEED, &pm, &psd);
-        worst = fmax(worst, fabs(mean) / psd);
-        val_note(r, "phi %.2g: %+.3g +- %.2g Pa (seed sd %.2g Pa, %+.0f %%)", box_phi[k], mean, sd, psd,
-                 100 * mean / pm);
-        if (!(fabs(mean) < psd)) snprintf(fails + strlen(fails), sizeof fails - strlen(fails), " %.2g", box_phi[k]);
+    for (int k = 0; k < BOX_NPHI; k++)
+        for (int s = 0; s < NS; s++) prev[k][s] = st.P[k][s];
+    for (int h = 1; h <= NH; h++) {
+        double d[BOX_NPHI][NS], now = rate / (1 << h);
+        val_box m;
+        for (int s = 0; s < NS; s++) {
+            if (study_run(c, s + 1, now, &m)) {
+                r->status = VAL_FAIL;
+                val_note(r, "%g 1/s, seed %d: %s", now, s + 1, m.msg);
+                return 0;
+            }
+            for (int k = 0; k < BOX_NPHI; k++) d[k][s] = m.P[k] - prev[k][s], prev[k][s] = m.P[k];
+        }
+        for (int k = 1; k < BOX_NPHI; k++) {
+            double mean, sd, pm, psd;
+            val_mean_sd(d[k], NS, &mean, &sd);
+            val_mean_sd(st.P[k], BOX_NSEED, &pm, &psd);
+            val_note(r, "%g -> %g 1/s, phi %.2g: %+.3g +- %.2g Pa (seed sd at %g 1/s %.2g Pa, %+.0f %%)", 2 * now, now,
+                     box_phi[k], mean, sd, rate, psd, 100 * mean / pm);
+            if (h > 1) continue;
+            worst = fmax(worst, fabs(mean) / psd);
+            if (!(fabs(mean) < psd)) snprintf(fails + strlen(fails), sizeof fails - strlen(fails), " %.2g", box_phi[k]);
+        }
     }
     r->simulated = worst;
     r->analytic = 0;
