@@ -444,16 +444,20 @@ static int st_rate(val_ctx *c, val_row *r)
             }
             for (int k = 0; k < BOX_NPHI; k++) d[k][s] = m.P[k] - prev[k][s], prev[k][s] = m.P[k];
         }
+        char line[300];
+        int at = snprintf(line, sizeof line, "%g -> %g 1/s:", 2 * now, now);
         for (int k = 1; k < BOX_NPHI; k++) {
             double mean, sd, pm, psd;
             val_mean_sd(d[k], NS, &mean, &sd);
             val_mean_sd(st.P[k], BOX_NSEED, &pm, &psd);
-            val_note(r, "%g -> %g 1/s, phi %.2g: %+.3g +- %.2g Pa (seed sd at %g 1/s %.2g Pa, %+.0f %%)", 2 * now, now,
-                     box_phi[k], mean, sd, rate, psd, 100 * mean / pm);
+            if (at < (int)sizeof line)
+                at += snprintf(line + at, sizeof line - at, " phi %.2g %+.3g +- %.2g Pa (%+.0f %%, seed sd %.2g)%s",
+                               box_phi[k], mean, sd, 100 * mean / pm, psd, k + 1 < BOX_NPHI ? "," : "");
             if (h > 1) continue;
             worst = fmax(worst, fabs(mean) / psd);
             if (!(fabs(mean) < psd)) snprintf(fails + strlen(fails), sizeof fails - strlen(fails), " %.2g", box_phi[k]);
         }
+        val_note(r, "%s", line);
     }
     r->simulated = worst;
     r->analytic = 0;
