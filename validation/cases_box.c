@@ -323,7 +323,7 @@ static struct {
 } st;
 
 /* One run, kept whole in studies/box-<variant>-<seed>/ (its compression.csv
- * for the report; ~1 MB, no frames or events): a later make studies, or
+ * for the report; ~200 kB, no frames or events): a later make studies, or
  * the same run made by hand beforehand (sand run --out there), is read,
  * not repeated. */
 static int study_run(val_ctx *c, long seed, double rate, val_box *m)
