@@ -98,7 +98,7 @@ static int box_measure(const val_table *c, val_box *m)
 }
 
 /* `sand run` the scene into dir and measure it. */
-static int val_box_run(const val_scene *vs, const char *dir, val_box *m)
+static int val_box_run(const val_scene *vs, const char *dir, int reuse, val_box *m)
 {
     memset(m, 0, sizeof *m);
     double t0 = val_cpu_now();
@@ -129,7 +129,7 @@ static int val_box_run(const val_scene *vs, const char *dir, val_box *m)
         }
     }
     val_table c = {0}, t = {0};
-    if (!rc) rc = val_compress_tables(vs, dir, &c, &t, &m->reused);
+    if (!rc) rc = val_compress_tables(vs, dir, &c, &t, reuse, &m->reused);
     if (!rc) rc = box_measure(&c, m);
     if (!rc) val_series_energy(&t, "W_box_erg", &m->energy, &m->work);
     val_table_free(&c);
@@ -193,7 +193,7 @@ static int row_start(val_ctx *c, val_row *r, const char *id, const char *quantit
         val_scene_set(&vs, "output.xyz_interval=8e-6");
         char dir[1100];
         snprintf(dir, sizeof dir, "%s/box-compress", c->outdir);
-        run.rc = val_box_run(&vs, dir, &run.m);
+        run.rc = val_box_run(&vs, dir, 0, &run.m);
         if (!run.rc) run.rc = models_write(c, &run.m);
     }
     if (run.rc) {
@@ -353,7 +353,7 @@ static int study_run(val_ctx *c, long seed, double rate, val_box *m)
     snprintf(dir, sizeof dir, "%s/box-%s-%ld", c->outdir, variant, seed);
     val_scene_cmd(&vs, m->cmd, sizeof m->cmd);
     fprintf(stderr, "# box %s seed %ld: %s --out %s\n", variant, seed, m->cmd, dir);
-    rc = val_box_run(&vs, dir, m);
+    rc = val_box_run(&vs, dir, 1, m);
     fprintf(stderr, "# box %s seed %ld: %s (%.0f s cpu)\n", variant, seed,
             rc ? m->msg : m->reused ? "done before, read (--reuse)" : "done", m->cpu);
     if (rc) return rc;

@@ -29,7 +29,7 @@ static int do_run(val_ctx *c)
     char dir[1100];
     snprintf(dir, sizeof dir, "%s/cake-compress", c->outdir);
     int rc = val_lab_load("unidirectional", &run.lab);
-    if (!rc) rc = val_compress_run(&vs, dir, &run.m);
+    if (!rc) rc = val_compress_run(&vs, dir, 0, &run.m);
     if (rc) snprintf(run.msg, sizeof run.msg, "%s", run.m.rc ? run.m.msg : sand_errmsg());
     return run.rc = rc;
 }

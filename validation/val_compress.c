@@ -207,13 +207,13 @@ void val_series_energy(const val_table *t, const char *work, double *drift, doub
     *w = val_table_at(t, last, cw);
 }
 
-int val_compress_tables(const val_scene *vs, const char *dir, val_table *c, val_table *s, int *reused)
+int val_compress_tables(const val_scene *vs, const char *dir, val_table *c, val_table *s, int reuse, int *reused)
 {
     sand_scene sc;
     const char *sets[VAL_SCENE_MAX_SETS];
     for (int i = 0; i < vs->n; i++) sets[i] = vs->sets[i];
     int rc = sand_scene_open(&sc, vs->name, sets, vs->n);
-    *reused = !rc && sand_scene_done(&sc, dir);
+    *reused = reuse && !rc && sand_scene_done(&sc, dir);
     if (!rc && !*reused) rc = sand_scene_run(&sc, dir, NULL);
     char path[1200];
     snprintf(path, sizeof path, "%s/compression.csv", dir);
@@ -223,14 +223,14 @@ int val_compress_tables(const val_scene *vs, const char *dir, val_table *c, val_
     return rc;
 }
 
-int val_compress_run(const val_scene *vs, const char *dir, val_compress *m)
+int val_compress_run(const val_scene *vs, const char *dir, int reuse, val_compress *m)
 {
     memset(m, 0, sizeof *m);
     double t0 = val_cpu_now();
     val_scene_cmd(vs, m->cmd, sizeof m->cmd);
     val_table c = {0}, s = {0};
     int rc = initial_phi(vs, m);
-    if (!rc) rc = val_compress_tables(vs, dir, &c, &s, &m->reused);
+    if (!rc) rc = val_compress_tables(vs, dir, &c, &s, reuse, &m->reused);
     if (!rc) rc = measure_curve(&c, m);
     if (!rc) val_series_energy(&s, "W_walls_erg", &m->energy, &m->work);
     val_table_free(&c);

@@ -40,12 +40,13 @@ void val_mean_sd(const double *x, int n, double *mean, double *sd);
 void val_series_energy(const val_table *t, const char *work, double *drift, double *w);
 
 /* `sand run` the scene into dir and read its compression.csv and series.csv.
- * A finished run of the very same scene already in dir (sand_scene_done:
+ * reuse (the studies; never the validation cases, which run afresh): a
+ * finished run of the very same scene already in dir (sand_scene_done:
  * e.g. run by hand, in parallel) is read, not repeated: *reused = 1. */
-int val_compress_tables(const val_scene *vs, const char *dir, val_table *c, val_table *s, int *reused);
+int val_compress_tables(const val_scene *vs, const char *dir, val_table *c, val_table *s, int reuse, int *reused);
 
-/* `sand run` the scene into dir and measure it. */
-int val_compress_run(const val_scene *vs, const char *dir, val_compress *m);
+/* `sand run` the scene into dir and measure it (reuse: as val_compress_tables). */
+int val_compress_run(const val_scene *vs, const char *dir, int reuse, val_compress *m);
 
 /* The curve phi(P). A window's pressure scatters by hundreds of Pa (each
  * new contact with the wall pulls it, PD08), so the on-curve windows are
