@@ -246,17 +246,21 @@ int sand_outset_sync(sand_outset *o, long long *lengths)
 
 /* The names the manifest in DIR lists (an earlier run's), into *names
  * (malloc'd; NULL and 0 when there is none or memory runs out: then the
- * earlier run's files stay). */
-static int manifest_read(const sand_outset *o, char (**names)[64])
+ * earlier run's files stay), and the run it names into run[20] ("" if
+ * none). */
+static int manifest_read(const char *dir, char (**names)[64], char run[20])
 {
     char p[SAND_SCENE_PATH_MAX + 64], line[256];
     *names = NULL;
-    if (path_join(p, sizeof p, o->dir, MANIFEST)) return 0;
+    run[0] = '\0';
+    if (path_join(p, sizeof p, dir, MANIFEST)) return 0;
     FILE *fp = fopen(p, "r");
     if (!fp) return 0;
     int n = 0, cap = 0;
     while (fgets(line, sizeof line, fp)) {
         line[strcspn(line, "\r\n")] = '\0';
+        const char *at = line[0] == '#' ? strstr(line, ": the files of run ") : NULL;
+        if (at && !run[0]) sscanf(at, ": the files of run %19[0-9a-f]", run);
         if (line[0] == '#' || !plain_name(line)) continue;
         if (n == cap) {
             void *q = realloc(*names, (size_t)(cap = cap ? 2 * cap : 32) * sizeof **names);
@@ -274,21 +278,14 @@ static int manifest_read(const sand_outset *o, char (**names)[64])
  * and every file it lists is a regular file there. */
 int sand_outset_done(const char *dir, const char *run)
 {
-    char p[SAND_SCENE_PATH_MAX + 64], line[512], want[64];
-    if (path_join(p, sizeof p, dir, MANIFEST)) return 0;
-    FILE *fp = fopen(p, "r");
-    if (!fp) return 0;
-    snprintf(want, sizeof want, ": the files of run %s ", run);
-    int ok = fgets(line, sizeof line, fp) && strstr(line, want), n = 0;
-    while (ok && fgets(line, sizeof line, fp)) {
-        line[strcspn(line, "\r\n")] = '\0';
-        if (line[0] == '#' || !plain_name(line)) continue;
+    char (*names)[64], id[20], p[SAND_SCENE_PATH_MAX + 64];
+    int n = manifest_read(dir, &names, id), ok = n > 0 && strcmp(id, run) == 0;
+    for (int k = 0; ok && k < n; k++) {
         struct stat st;
-        ok = !path_join(p, sizeof p, dir, line) && stat(p, &st) == 0 && S_ISREG(st.st_mode);
-        n++;
+        ok = !path_join(p, sizeof p, dir, names[k]) && stat(p, &st) == 0 && S_ISREG(st.st_mode);
     }
-    fclose(fp);
-    return ok && n > 0;
+    free(names);
+    return ok;
 }
 
 /* Whether the set holds a file of this name. */
@@ -329,7 +326,8 @@ int sand_outset_commit(sand_outset *o, const char *scene)
     }
     /* 3. The manifest, staged, naming the run and its files. */
     char (*old)[64];
-    int n_old = manifest_read(o, &old);
+    char old_run[20];
+    int n_old = manifest_read(o->dir, &old, old_run);
     FILE *m = NULL;
     if (!(rc = path_join(tmp, sizeof tmp, o->stage, MANIFEST)) && !(m = fopen(tmp, "w")))
         rc = sand_error(SAND_EIO, "%s: cannot write: %s", tmp, strerror(errno));

@@ -351,8 +351,9 @@ static int study_run(val_ctx *c, long seed, double rate, val_box *m)
     val_scene_set(&vs, "output.events=false");
     char dir[1200];
     snprintf(dir, sizeof dir, "%s/box-%s-%ld", c->outdir, variant, seed);
-    val_scene_cmd(&vs, m->cmd, sizeof m->cmd);
-    fprintf(stderr, "# box %s seed %ld: %s --out %s\n", variant, seed, m->cmd, dir);
+    char cmd[sizeof m->cmd];   /* first, to make the run by hand beforehand */
+    val_scene_cmd(&vs, cmd, sizeof cmd);
+    fprintf(stderr, "# box %s seed %ld: %s --out %s\n", variant, seed, cmd, dir);
     rc = val_box_run(&vs, dir, 1, m);
     fprintf(stderr, "# box %s seed %ld: %s (%.0f s cpu)\n", variant, seed,
             rc ? m->msg : m->reused ? "done before, read (--reuse)" : "done", m->cpu);

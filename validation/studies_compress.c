@@ -58,8 +58,9 @@ static int study_run(val_ctx *c, const char *study, const char *variant, long se
     val_scene_set(&v, "output.xyz_interval=0");
     val_scene_set(&v, "output.events=false");
     val_scene_set(&v, "output.compression_stop=1.5e4");   /* past the last pressure read, 10 kPa */
-    val_scene_cmd(&v, m->cmd, sizeof m->cmd);
-    fprintf(stderr, "# %s %s seed %ld: %s --out %s\n", study, variant, seed, m->cmd, dir);
+    char cmd[sizeof m->cmd];   /* first, to make the run by hand beforehand */
+    val_scene_cmd(&v, cmd, sizeof cmd);
+    fprintf(stderr, "# %s %s seed %ld: %s --out %s\n", study, variant, seed, cmd, dir);
     rc = val_compress_run(&v, dir, 1, m);
     fprintf(stderr, "# %s %s seed %ld: %s (%.0f s cpu)\n", study, variant, seed,
             rc ? m->msg : m->reused ? "done before, read" : "done", m->cpu);
