@@ -410,6 +410,14 @@ int sand_cells_build(sand_sim *sim)
     return SAND_OK;
 }
 
+/* The square of grain i's displacement since the last build. */
+static inline double moved2(const sand_sim *sim, size_t i)
+{
+    const double *x = sim->g[i].x, *b = sim->x_built[i];
+    double d0 = x[0] - b[0], d1 = x[1] - b[1], d2 = x[2] - b[2];
+    return d0 * d0 + d1 * d1 + d2 * d2;
+}
+
 int sand_cells_update(sand_sim *sim)
 {
     /* Rebuild when the largest displacement since the build exceeds skin/2;
@@ -423,14 +431,13 @@ int sand_cells_update(sand_sim *sim)
         lim = (0.5 * sim->skin - dL) * (0.5 * sim->skin - dL);
     }
     size_t n = sim->n;
+    if (sim_parallel(sim, n)) {
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(sim_threads(sim)) if (n >= SIM_PARALLEL_MIN) reduction(max : worst)
+#pragma omp parallel for schedule(static) num_threads(sim_threads(sim)) reduction(max : worst)
 #endif
-    for (size_t i = 0; i < n; i++) {
-        const double *x = sim->g[i].x, *b = sim->x_built[i];
-        double d0 = x[0] - b[0], d1 = x[1] - b[1], d2 = x[2] - b[2];
-        double d = d0 * d0 + d1 * d1 + d2 * d2;
-        if (d > worst) worst = d;
+        for (size_t i = 0; i < n; i++) worst = fmax(worst, moved2(sim, i));
+    } else {
+        for (size_t i = 0; i < n; i++) worst = fmax(worst, moved2(sim, i));
     }
     for (size_t w = 0; w < sim->nw; w++) {
         const double *x = sim->w[w].x, *b = sim->xw_built[w];

@@ -139,8 +139,7 @@ static int forces_gather(sand_sim *sim)
     size_t n = sim->n;
     const sim_ceval *ce = sim->ce;
     const size_t *start = sim->gc_start, *gk = sim->gc_k;
-    SIM_PARALLEL_FOR(sim, n)
-    for (size_t i = 0; i < n; i++) {
+    SIM_FOR(sim, n, i, {
         sand_grain *g = &sim->g[i];
         for (size_t q = start[i]; q < start[i + 1]; q++) {
             const sim_ceval *e = &ce[gk[q] >> 1];
@@ -150,7 +149,7 @@ static int forces_gather(sand_sim *sim)
                 for (int k = 0; k < 3; k++) { g->f[k] -= e->f[k]; g->t[k] += e->ti[k]; }
             }
         }
-    }
+    });
     for (size_t q = 0; q < sim->nwc; q++) wall_apply(sim, &sim->c[sim->wc_k[q]], &ce[sim->wc_k[q]]);
     return SAND_OK;
 }
@@ -419,8 +418,7 @@ static int contacts_scan(sand_sim *sim, int initial)
     size_t n = sim->n;
     if (sand_grow((void **)&sim->scan, &sim->capscan, n + 1, 1)) return SAND_ENOMEM;
     unsigned char *touch = sim->scan;
-    SIM_PARALLEL_FOR(sim, n)
-    for (size_t i = 0; i < n; i++) touch[i] = (unsigned char)grain_touches(sim, i);
+    SIM_FOR(sim, n, i, { touch[i] = (unsigned char)grain_touches(sim, i); });
     for (size_t i = 0, w = 0; i < n || w < sim->nw;) {
         int wall = i >= n;
         if (!wall && !touch[i]) { i++; continue; }
@@ -543,10 +541,9 @@ int sand_contacts_update(sand_sim *sim)
     if (sand_grow((void **)&sim->ce, &sim->capce, nc + 1, sizeof *sim->ce)) return SAND_ENOMEM;
     sim->virial[0] = sim->virial[1] = sim->virial[2] = 0.0;
     /* The records cost memory traffic that only threads repay. */
-    if (sim_threads(sim) <= 1 || nc < SIM_PARALLEL_MIN) return contacts_update_serial(sim);
+    if (!sim_parallel(sim, nc)) return contacts_update_serial(sim);
     /* Existing contacts: each evaluated on its own, in parallel ... */
-    SIM_PARALLEL_FOR(sim, nc)
-    for (size_t k = 0; k < nc; k++) contact_eval(sim, &sim->c[k], &sim->ce[k]);
+    SIM_FOR(sim, nc, k, { contact_eval(sim, &sim->c[k], &sim->ce[k]); });
     /* ... then, in their order, broken or settled: the losses, events and
      * fixes in the order of a serial loop, whatever the threads. */
     uint64_t taken = 0;

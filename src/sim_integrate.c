@@ -20,15 +20,14 @@ static void kick(sand_sim *sim, double h)
         b_t[t] = h * sim->type_inv_I[t];
     }
     size_t n = sim->n;
-    SIM_PARALLEL_FOR(sim, n)
-    for (size_t i = 0; i < n; i++) {
+    SIM_FOR(sim, n, i, {
         sand_grain *g = &sim->g[i];
         double a = a_t[g->type], b = b_t[g->type];
         for (int k = 0; k < 3; k++) {
             g->v[k] += a * g->f[k];
             g->w[k] += b * g->t[k];
         }
-    }
+    });
     /* A driven wall: the applied force and the grains' push on it, along
      * its axis (a piston), by the same rule as the grains. */
     for (size_t w = 0; w < sim->nw; w++) {
@@ -61,19 +60,18 @@ static void box_remap(sand_sim *sim, double dt)
         sim->box_L[k] = L;
     }
     size_t n = sim->n;
-    SIM_PARALLEL_FOR(sim, n)
-    for (size_t i = 0; i < n; i++)
+    SIM_FOR(sim, n, i, {
         for (int k = 0; k < 3; k++) sim->g[i].x[k] = sim->box_lo[k] + (sim->g[i].x[k] - sim->box_lo[k]) * f[k];
+    });
 }
 
 static void drift(sand_sim *sim, double dt)
 {
     size_t n = sim->n, nc = sim->nc;
-    SIM_PARALLEL_FOR(sim, n)
-    for (size_t i = 0; i < n; i++) {
+    SIM_FOR(sim, n, i, {
         sand_grain *g = &sim->g[i];
         for (int k = 0; k < 3; k++) g->x[k] += dt * g->v[k];
-    }
+    });
     if (sim->load) {
         /* Work of constant external loads: F.dx + T.dtheta (one sum, in
          * the grains' order). */
@@ -94,39 +92,35 @@ static void drift(sand_sim *sim, double dt)
         /* Contact pointers turn with their grain (W07); walls do not turn.
          * Each grain's turn as a matrix once per grain (sand_rotation). */
         double (*A)[9] = sim->rot;
-        SIM_PARALLEL_FOR(sim, n)
-        for (size_t i = 0; i < n; i++) sand_rotation(A[i], sim->g[i].w, dt);
-        SIM_PARALLEL_FOR(sim, nc)
-        for (size_t k = 0; k < nc; k++) {
+        SIM_FOR(sim, n, i, { sand_rotation(A[i], sim->g[i].w, dt); });
+        SIM_FOR(sim, nc, k, {
             sand_contact *q = &sim->c[k].pub;
             sand_rotate_by(q->n1, A[sim->c[k].i]);
             if (!q->j_is_wall) sand_rotate_by(q->n2, A[sim->c[k].j]);
-        }
+        });
     }
     if (sim->state & SIM_STATE_TWIST) {
         /* The twisting angle integrates the relative spin about the normal. */
         static const double zero[3] = {0, 0, 0};
-        SIM_PARALLEL_FOR(sim, nc)
-        for (size_t k = 0; k < nc; k++) {
+        SIM_FOR(sim, nc, k, {
             sim_contact *c = &sim->c[k];
             sand_contact *q = &c->pub;
             const double *wi = sim->g[c->i].w;
             const double *wj = q->j_is_wall ? zero : sim->g[c->j].w;
             q->phi += dt * ((wi[0] - wj[0]) * q->n[0] + (wi[1] - wj[1]) * q->n[1] +
                             (wi[2] - wj[2]) * q->n[2]);
-        }
+        });
     }
 }
 
 int sand_integrate_forces(sand_sim *s)
 {
     size_t n = s->n;
-    SIM_PARALLEL_FOR(s, n)
-    for (size_t i = 0; i < n; i++) {
+    SIM_FOR(s, n, i, {
         sand_grain *g = &s->g[i];
         memset(g->f, 0, sizeof g->f);
         memset(g->t, 0, sizeof g->t);
-    }
+    });
     for (size_t w = 0; w < s->nw; w++) {
         memset(s->w[w].f, 0, sizeof s->w[w].f);
         memset(s->w[w].t, 0, sizeof s->w[w].t);
@@ -134,12 +128,12 @@ int sand_integrate_forces(sand_sim *s)
     int rc = sand_contacts_update(s);
     if (rc) return rc;
     if (s->load) {
-        SIM_PARALLEL_FOR(s, n)
-        for (size_t i = 0; i < n; i++)
+        SIM_FOR(s, n, i, {
             for (int k = 0; k < 3; k++) {
                 s->g[i].f[k] += s->load[i][k];
                 s->g[i].t[k] += s->load[i][3 + k];
             }
+        });
     }
     return SAND_OK;
 }

@@ -216,21 +216,44 @@ struct sand_sim {
  * resolved by sim.c: threads on a machine busy with other work wait for
  * each other at every loop's end, and ran 5 to 17 times slower than one
  * on the shared 2-core machine of issue 12, so more than one is asked
- * for). Each
- * iteration writes only its own grain or contact, and every sum over
- * grains or contacts is taken afterwards in their order, so that the
- * results are bit for bit those of one thread. Loops shorter than
- * SIM_PARALLEL_MIN run on one (starting the threads costs more). */
+ * for). Each iteration writes only its own grain or contact, and every
+ * sum over grains or contacts is taken afterwards in their order, so that
+ * the results are bit for bit those of one thread. Loops shorter than
+ * SIM_PARALLEL_MIN run on one (starting the threads costs more).
+ *
+ * SIM_FOR(sim, count, i, body) runs body for i = 0 .. count-1, in a
+ * parallel region only when it will have more than one thread: a region
+ * on one thread (an OpenMP if clause that is false, or num_threads(1))
+ * still ends in libgomp's team barrier, whose futex wake is a system
+ * call; at ~10 loops a step that was 26 % of the paper's 330-grain cake
+ * on this machine's virtualised kernel. */
 #define SIM_PARALLEL_MIN 512
 #ifdef _OPENMP
 #include <omp.h>
 static inline int sim_threads(const sand_sim *sim) { return sim->nthreads; }
+static inline int sim_parallel(const sand_sim *sim, size_t count)
+{
+    return sim->nthreads > 1 && count >= SIM_PARALLEL_MIN;
+}
 #define SIM_PRAGMA(x) _Pragma(#x)
-#define SIM_PARALLEL_FOR(sim, count) \
-    SIM_PRAGMA(omp parallel for schedule(static) num_threads(sim_threads(sim)) if ((count) >= SIM_PARALLEL_MIN))
+#define SIM_FOR(sim, count, i, ...)                                                   \
+    do {                                                                              \
+        size_t sim_for_n_ = (count);                                                  \
+        if (sim_parallel((sim), sim_for_n_)) {                                        \
+            SIM_PRAGMA(omp parallel for schedule(static) num_threads(sim_threads(sim))) \
+            for (size_t i = 0; i < sim_for_n_; i++) __VA_ARGS__                       \
+        } else {                                                                      \
+            for (size_t i = 0; i < sim_for_n_; i++) __VA_ARGS__                       \
+        }                                                                             \
+    } while (0)
 #else
 static inline int sim_threads(const sand_sim *sim) { (void)sim; return 1; }
-#define SIM_PARALLEL_FOR(sim, count)
+static inline int sim_parallel(const sand_sim *sim, size_t count) { (void)sim; (void)count; return 0; }
+#define SIM_FOR(sim, count, i, ...) \
+    do {                            \
+        size_t sim_for_n_ = (count); \
+        for (size_t i = 0; i < sim_for_n_; i++) __VA_ARGS__ \
+    } while (0)
 #endif
 
 /* The minimum image of a separation d along axis k: on a periodic axis
