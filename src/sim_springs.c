@@ -58,6 +58,20 @@ static double slip_loss(const sand_sim *sim, double k, const double s_old[3],
 
 /* ---- rolling ---- */
 
+/* The pointers are moved back to a spring's limit by a few fixed-point
+ * steps, each exact to first order: the excess |s|/lim - 1 falls from
+ * ~1e-8 to ~1e-13 to round-off (~1e-15) in three steps, and a test of
+ * |s| <= lim alone then failed on round-off and ran the cap of four in
+ * 2/3 of the slips (21 % of the paper-size cake's run). Within SLIP_TOL R
+ * of the limit the step is done: 3e-12 of silica's xi_crit (8 A, R =
+ * 0.3 um), the second step lands there. */
+#define SLIP_TOL 1e-14
+static inline int beyond(const double s[3], double lim, double R)
+{
+    double l = lim + SLIP_TOL * R;
+    return sand_dot3(s, s) > l * l;
+}
+
 /* Move both pointers back so that |xi| <= lim, with r_i e_i = r_j e_j so
  * that zeta is unchanged (to first order; repeated for the
  * normalisation). A plane (r_j -> inf): n2 stays, its contact point r_j
@@ -65,7 +79,7 @@ static double slip_loss(const sand_sim *sim, double k, const double s_old[3],
 static void roll_back(const sand_sim *sim, sim_contact *c, sim_tangent *t, double lim)
 {
     sand_contact *q = &c->pub;
-    for (int it = 0; it < 4 && sand_dot3(t->xi, t->xi) > lim * lim; it++) {
+    for (int it = 0; it < 4 && beyond(t->xi, lim, c->pc->p.R); it++) {
         double back = 1.0 - lim / sqrt(sand_dot3(t->xi, t->xi));
         for (int k = 0; k < 3; k++) {
             q->n1[k] -= back * t->xi[k] / t->ri;
@@ -81,7 +95,7 @@ static void roll_back(const sand_sim *sim, sim_contact *c, sim_tangent *t, doubl
 static int roll_slip(const sand_sim *sim, sim_contact *c, sim_tangent *t)
 {
     const sand_pair *p = &c->pc->p;
-    if (!(sand_dot3(t->xi, t->xi) > p->xi_roll * p->xi_roll)) return 0;
+    if (!beyond(t->xi, p->xi_roll, p->R)) return 0;
     roll_back(sim, c, t, p->xi_roll);   /* the rolling limit (DT97, W07) */
     return 1;
 }
@@ -118,11 +132,10 @@ static int slide_slip(const sand_sim *sim, sim_contact *c, sim_tangent *t)
 {
     const sand_pair *p = &c->pc->p;
     sand_contact *q = &c->pub;
-    double lim2 = p->xi_slide * p->xi_slide;
-    if (!(sand_dot3(t->zeta, t->zeta) > lim2)) return 0;
+    if (!beyond(t->zeta, p->xi_slide, p->R)) return 0;
     /* Sliding limit (W07): move the pointers so that |zeta| = xi_slide,
      * with e_i = -e_j so that xi is unchanged. */
-    for (int it = 0; it < 4 && sand_dot3(t->zeta, t->zeta) > lim2; it++) {
+    for (int it = 0; it < 4 && beyond(t->zeta, p->xi_slide, p->R); it++) {
         double f_back = 1.0 - p->xi_slide / sqrt(sand_dot3(t->zeta, t->zeta));
         if (t->plane) {
             /* r_j -> inf: n1's share r_i/(r_i + r_j) -> 0, the plane's
