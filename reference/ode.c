@@ -7,6 +7,110 @@
 #include <sundials/sundials_config.h>
 #include "ode.h"
 
+/* Fixed-length vector operations. On this 3-component state CVODE's time
+ * went to the N_Vector layer, not arithmetic (callgrind, bench-ref: 88 %;
+ * N_VLinearSum_Serial ~160 instructions a call, the Adams predictor calls
+ * it q(q+1)/2 times a step). These replace the serial vector's hot
+ * operations by straight-line loops over REF_NEQ components doing the same
+ * arithmetic in the same order and cases as SUNDIALS' nvector_serial.c, so
+ * the results are unchanged bit for bit. CVODE's own vectors are clones of
+ * y and copy its operations table (N_VCloneEmpty). */
+#define VD(v) NV_DATA_S(v)
+
+static void vec_linearsum(sunrealtype a, N_Vector xv, sunrealtype b, N_Vector yv, N_Vector zv)
+{
+    const sunrealtype *x = VD(xv), *y = VD(yv);
+    sunrealtype *z = VD(zv);
+    /* The serial cases, in its order: each one's rounding is kept. */
+    if ((b == 1.0 && zv == yv) || (a == 1.0 && zv == xv)) {   /* axpy */
+        const sunrealtype *u = zv == yv && b == 1.0 ? x : y;
+        sunrealtype c = zv == yv && b == 1.0 ? a : b;
+        if (c == 1.0) for (int i = 0; i < REF_NEQ; i++) z[i] += u[i];
+        else if (c == -1.0) for (int i = 0; i < REF_NEQ; i++) z[i] -= u[i];
+        else for (int i = 0; i < REF_NEQ; i++) z[i] += c * u[i];
+        return;
+    }
+    if (a == 1.0 && b == 1.0) {
+        for (int i = 0; i < REF_NEQ; i++) z[i] = x[i] + y[i];
+        return;
+    }
+    int t;
+    if ((t = (a == 1.0 && b == -1.0)) || (a == -1.0 && b == 1.0)) {
+        const sunrealtype *p = t ? x : y, *m = t ? y : x;      /* p - m */
+        for (int i = 0; i < REF_NEQ; i++) z[i] = p[i] - m[i];
+        return;
+    }
+    if ((t = (a == 1.0)) || b == 1.0) {                         /* c v1 + v2 */
+        sunrealtype c = t ? b : a;
+        const sunrealtype *v1 = t ? y : x, *v2 = t ? x : y;
+        for (int i = 0; i < REF_NEQ; i++) z[i] = c * v1[i] + v2[i];
+        return;
+    }
+    if ((t = (a == -1.0)) || b == -1.0) {                       /* c v1 - v2 */
+        sunrealtype c = t ? b : a;
+        const sunrealtype *v1 = t ? y : x, *v2 = t ? x : y;
+        for (int i = 0; i < REF_NEQ; i++) z[i] = c * v1[i] - v2[i];
+        return;
+    }
+    if (a == b) {
+        for (int i = 0; i < REF_NEQ; i++) z[i] = a * (x[i] + y[i]);
+        return;
+    }
+    if (a == -b) {
+        for (int i = 0; i < REF_NEQ; i++) z[i] = a * (x[i] - y[i]);
+        return;
+    }
+    for (int i = 0; i < REF_NEQ; i++) z[i] = a * x[i] + b * y[i];
+}
+
+static void vec_scale(sunrealtype c, N_Vector xv, N_Vector zv)
+{
+    const sunrealtype *x = VD(xv);
+    sunrealtype *z = VD(zv);
+    for (int i = 0; i < REF_NEQ; i++) z[i] = c * x[i];      /* c = +-1 exact */
+}
+
+static void vec_const(sunrealtype c, N_Vector zv)
+{
+    sunrealtype *z = VD(zv);
+    for (int i = 0; i < REF_NEQ; i++) z[i] = c;
+}
+
+static sunrealtype vec_wrmsnorm(N_Vector xv, N_Vector wv)
+{
+    const sunrealtype *x = VD(xv), *w = VD(wv);
+    sunrealtype sum = 0.0;
+    for (int i = 0; i < REF_NEQ; i++) {
+        sunrealtype p = x[i] * w[i];
+        sum += p * p;
+    }
+    return sqrt(sum / REF_NEQ);
+}
+
+static void vec_abs(N_Vector xv, N_Vector zv)
+{
+    const sunrealtype *x = VD(xv);
+    sunrealtype *z = VD(zv);
+    for (int i = 0; i < REF_NEQ; i++) z[i] = fabs(x[i]);
+}
+
+static void vec_inv(N_Vector xv, N_Vector zv)
+{
+    const sunrealtype *x = VD(xv);
+    sunrealtype *z = VD(zv);
+    for (int i = 0; i < REF_NEQ; i++) z[i] = 1.0 / x[i];
+}
+
+static void vec_fast_ops(N_Vector v)
+{
+    v->ops->nvlinearsum = vec_linearsum;
+    v->ops->nvscale = vec_scale;
+    v->ops->nvconst = vec_const;
+    v->ops->nvwrmsnorm = vec_wrmsnorm;
+    v->ops->nvabs = vec_abs;
+    v->ops->nvinv = vec_inv;
+}
+
 /* Right-hand side (ode.h): free flight or JKR contact with damping. */
 static int ode_rhs(sunrealtype t, N_Vector yv, N_Vector ydot, void *data)
 {
@@ -157,6 +261,8 @@ int sandref_internal_ode_init(ref_ode *o, const sandref_config *cfg, double offs
     o->y = N_VNew_Serial(REF_NEQ, o->sunctx);
     o->atol = N_VNew_Serial(REF_NEQ, o->sunctx);
     if (!o->y || !o->atol) return sand_error(SAND_ENOMEM, "reference: N_VNew_Serial failed");
+    vec_fast_ops(o->y);
+    vec_fast_ops(o->atol);
     double atol = cfg->atol > 0 ? cfg->atol : cfg->rtol;
     for (int i = 0; i < REF_NEQ; i++) {
         NV_Ith_S(o->y, i) = y0[i];
