@@ -8,14 +8,13 @@
  * h is strictly increasing on the whole real line (h' > 0: its numerator
  * 2s^2 + 6 y_c s + 6 y_c^2 has no real root), so with the SIGNED variable
  * w = sign(delta + delta_c) sqrt(|delta + delta_c| R / a0^2) the equation
- * h(s) = w has one root for every w, found by GSL's Brent bracketing
- * solver. For w >= 0 that is the stable branch; w < 0 (beyond pull-off)
- * continues it analytically onto the unstable branch, which the
+ * h(s) = w has one root for every w, found by Newton's method inside a
+ * bracket (curve.c). For w >= 0 that is the stable branch; w < 0 (beyond
+ * pull-off) continues it analytically onto the unstable branch, which the
  * integrator only ever evaluates inside the step that crosses pull-off. */
 #ifndef SANDREF_CURVE_H
 #define SANDREF_CURVE_H
 
-#include <gsl/gsl_roots.h>
 #include "internal.h"
 #include "sand.h"
 
@@ -26,7 +25,6 @@ typedef struct ref_curve {
     double L;               /* a0^2 / R: the overlap scale */
     double y_touch;         /* (2/3)^(1/3): delta = 0 */
     double U_touch;         /* U(y_touch), so that V(0) = 0 */
-    gsl_root_fsolver *solver;
 } ref_curve;
 
 SANDREF_INTERNAL int sandref_internal_curve_init(ref_curve *c, const sand_pair *p);

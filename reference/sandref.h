@@ -178,7 +178,7 @@ int sandref_vibrate(const sandref_config *cfg, double amplitude, int n_periods,
 /* The reference's own JKR curve (curve.c), in terms of the overlap.   */
 
 /* Contact radius on the stable branch for delta >= -delta_c [cm], by a
- * bracketing root finder (GSL Brent) in y = sqrt(a/a0). */
+ * safeguarded Newton iteration in y = sqrt(a/a0) (curve.h). */
 double sandref_curve_radius(const sand_pair *p, double delta);
 /* Normal force F(delta) [dyn], > 0 repulsive (PD08 eq. 13). */
 double sandref_curve_force(const sand_pair *p, double delta);
