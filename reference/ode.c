@@ -3,6 +3,7 @@
 #include "config.h"
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sundials/sundials_config.h>
 #include "ode.h"
@@ -109,6 +110,103 @@ static void vec_fast_ops(N_Vector v)
     v->ops->nvwrmsnorm = vec_wrmsnorm;
     v->ops->nvabs = vec_abs;
     v->ops->nvinv = vec_inv;
+}
+
+/* A fixed-size direct linear solver for CVODE's Newton matrix
+ * M = I - gamma J (3x3, held in the dense matrix o->A). SUNLinSol_Dense
+ * spent ~270 instructions a solve in general-n loops and accessors
+ * (callgrind: 7 % of bench-ref); this is the same LU with partial pivoting
+ * (the gaxpy form of SUNDIALS' denseGETRF/GETRS: the same pivots, operations
+ * and order), unrolled for REF_NEQ, so the results are unchanged bit for bit. */
+typedef struct { int piv[REF_NEQ]; } ls3_content;
+
+static SUNLinearSolver_Type ls3_type(SUNLinearSolver S)
+{
+    (void)S;
+    return SUNLINEARSOLVER_DIRECT;
+}
+
+static SUNLinearSolver_ID ls3_id(SUNLinearSolver S)
+{
+    (void)S;
+    return SUNLINEARSOLVER_CUSTOM;
+}
+
+static int ls3_setup(SUNLinearSolver S, SUNMatrix A)
+{
+    int *piv = ((ls3_content *)S->content)->piv;
+    sunrealtype **a = SM_CONTENT_D(A)->cols;      /* a[j][i]: column j, row i */
+    for (int k = 0; k < REF_NEQ; k++) {
+        sunrealtype *ck = a[k];
+        int l = k;
+        for (int i = k + 1; i < REF_NEQ; i++)
+            if (fabs(ck[i]) > fabs(ck[l])) l = i;
+        piv[k] = l;
+        if (ck[l] == 0.0) return SUNLS_LUFACT_FAIL;
+        if (l != k)
+            for (int j = 0; j < REF_NEQ; j++) {
+                sunrealtype t = a[j][l];
+                a[j][l] = a[j][k];
+                a[j][k] = t;
+            }
+        sunrealtype mult = 1.0 / ck[k];
+        for (int i = k + 1; i < REF_NEQ; i++) ck[i] *= mult;
+        for (int j = k + 1; j < REF_NEQ; j++) {
+            sunrealtype akj = a[j][k];
+            if (akj != 0.0)
+                for (int i = k + 1; i < REF_NEQ; i++) a[j][i] -= akj * ck[i];
+        }
+    }
+    return 0;
+}
+
+static int ls3_solve(SUNLinearSolver S, SUNMatrix A, N_Vector xv, N_Vector bv, sunrealtype tol)
+{
+    (void)tol;
+    const int *piv = ((ls3_content *)S->content)->piv;
+    sunrealtype **a = SM_CONTENT_D(A)->cols;
+    sunrealtype *b = NV_DATA_S(xv);
+    if (xv != bv) memcpy(b, NV_DATA_S(bv), REF_NEQ * sizeof *b);
+    for (int k = 0; k < REF_NEQ; k++)
+        if (piv[k] != k) {
+            sunrealtype t = b[k];
+            b[k] = b[piv[k]];
+            b[piv[k]] = t;
+        }
+    for (int k = 0; k < REF_NEQ - 1; k++)
+        for (int i = k + 1; i < REF_NEQ; i++) b[i] -= a[k][i] * b[k];
+    for (int k = REF_NEQ - 1; k > 0; k--) {
+        b[k] /= a[k][k];
+        for (int i = 0; i < k; i++) b[i] -= a[k][i] * b[k];
+    }
+    b[0] /= a[0][0];
+    return 0;
+}
+
+static int ls3_free(SUNLinearSolver S)
+{
+    if (!S) return 0;
+    free(S->content);
+    S->content = NULL;
+    SUNLinSolFreeEmpty(S);
+    return 0;
+}
+
+static SUNLinearSolver ls3_new(SUNContext ctx)
+{
+    SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+    if (!S) return NULL;
+    S->content = calloc(1, sizeof(ls3_content));
+    if (!S->content) {
+        SUNLinSolFreeEmpty(S);
+        return NULL;
+    }
+    S->ops->gettype = ls3_type;
+    S->ops->getid = ls3_id;
+    S->ops->setup = ls3_setup;
+    S->ops->solve = ls3_solve;
+    S->ops->free = ls3_free;
+    return S;
 }
 
 /* Right-hand side (ode.h): free flight or JKR contact with damping. */
@@ -279,8 +377,8 @@ int sandref_internal_ode_init(ref_ode *o, const sandref_config *cfg, double offs
     CV(CVodeSVtolerances(o->cvode, cfg->rtol, o->atol));
     o->A = SUNDenseMatrix(REF_NEQ, REF_NEQ, o->sunctx);
     if (!o->A) return sand_error(SAND_ENOMEM, "reference: SUNDenseMatrix failed");
-    o->LS = SUNLinSol_Dense(o->y, o->A, o->sunctx);
-    if (!o->LS) return sand_error(SAND_ENOMEM, "reference: SUNLinSol_Dense failed");
+    o->LS = ls3_new(o->sunctx);
+    if (!o->LS) return sand_error(SAND_ENOMEM, "reference: cannot create the linear solver");
     CV(CVodeSetLinearSolver(o->cvode, o->LS, o->A));
     CV(CVodeSetJacFn(o->cvode, ode_jac));
     CV(CVodeSetMaxNumSteps(o->cvode, 100000000L));
