@@ -102,8 +102,37 @@ static void vec_inv(N_Vector xv, N_Vector zv)
     for (int i = 0; i < REF_NEQ; i++) z[i] = 1.0 / x[i];
 }
 
+/* The fused operations. Left NULL, SUNDIALS' generic N_VScaleAddMulti and
+ * N_VLinearCombination loop over the linear sum (and scale) above, in that
+ * library's unoptimised build (objdump: its wrappers spill every argument
+ * to the stack). These are the same loops in one call; every case of the
+ * serial linear sum with b = 1 rounds as a x + y, hence the single form. */
+static int vec_scaleaddmulti(int nvec, sunrealtype *a, N_Vector xv, N_Vector *Y, N_Vector *Z)
+{
+    const sunrealtype *x = VD(xv);
+    for (int k = 0; k < nvec; k++) {
+        const sunrealtype *y = VD(Y[k]);
+        sunrealtype *z = VD(Z[k]);
+        for (int i = 0; i < REF_NEQ; i++) z[i] = a[k] * x[i] + y[i];
+    }
+    return 0;
+}
+
+static int vec_linearcombination(int nvec, sunrealtype *c, N_Vector *X, N_Vector zv)
+{
+    sunrealtype *z = VD(zv);
+    vec_scale(c[0], X[0], zv);
+    for (int k = 1; k < nvec; k++) {
+        const sunrealtype *x = VD(X[k]);
+        for (int i = 0; i < REF_NEQ; i++) z[i] += c[k] * x[i];
+    }
+    return 0;
+}
+
 static void vec_fast_ops(N_Vector v)
 {
+    v->ops->nvscaleaddmulti = vec_scaleaddmulti;
+    v->ops->nvlinearcombination = vec_linearcombination;
     v->ops->nvlinearsum = vec_linearsum;
     v->ops->nvscale = vec_scale;
     v->ops->nvconst = vec_const;
