@@ -24,9 +24,10 @@
  * Method: CVODE Adams-Moulton (variable order up to 12). The motion is a
  * non-stiff oscillation on one time scale, where Adams takes long steps at
  * high order and, unlike BDF, adds no numerical damping that would show up
- * as an energy drift. Newton iteration with a dense 3x3 solver (not
- * functional iteration) because dF/d delta -> -infinity at pull-off would
- * stall a fixed-point corrector there. */
+ * as an energy drift. Newton iteration with a 3x3 direct solver (ode.c),
+ * not functional iteration, whose convergence dF/d delta -> -infinity at
+ * pull-off limits; measured (bench/PROFILE.md), a fixed-point corrector
+ * takes 43-47 % more steps at rtol 1e-10 and 1e-12. */
 #ifndef SANDREF_ODE_H
 #define SANDREF_ODE_H
 
