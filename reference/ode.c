@@ -3,9 +3,240 @@
 #include "config.h"
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sundials/sundials_config.h>
 #include "ode.h"
+
+/* Fixed-length vector operations. On this 3-component state CVODE's time
+ * went to the N_Vector layer, not arithmetic (callgrind, bench-ref: 88 %;
+ * N_VLinearSum_Serial ~160 instructions a call, the Adams predictor calls
+ * it q(q+1)/2 times a step). These replace the serial vector's hot
+ * operations by straight-line loops over REF_NEQ components doing the same
+ * arithmetic in the same order and cases as SUNDIALS' nvector_serial.c, so
+ * the results are unchanged bit for bit. CVODE's own vectors are clones of
+ * y and copy its operations table (N_VCloneEmpty). */
+#define VD(v) NV_DATA_S(v)
+
+static void vec_linearsum(sunrealtype a, N_Vector xv, sunrealtype b, N_Vector yv, N_Vector zv)
+{
+    const sunrealtype *x = VD(xv), *y = VD(yv);
+    sunrealtype *z = VD(zv);
+    /* The serial cases, in its order: each one's rounding is kept. */
+    if ((b == 1.0 && zv == yv) || (a == 1.0 && zv == xv)) {   /* axpy */
+        const sunrealtype *u = zv == yv && b == 1.0 ? x : y;
+        sunrealtype c = zv == yv && b == 1.0 ? a : b;
+        if (c == 1.0) for (int i = 0; i < REF_NEQ; i++) z[i] += u[i];
+        else if (c == -1.0) for (int i = 0; i < REF_NEQ; i++) z[i] -= u[i];
+        else for (int i = 0; i < REF_NEQ; i++) z[i] += c * u[i];
+        return;
+    }
+    if (a == 1.0 && b == 1.0) {
+        for (int i = 0; i < REF_NEQ; i++) z[i] = x[i] + y[i];
+        return;
+    }
+    int t;
+    if ((t = (a == 1.0 && b == -1.0)) || (a == -1.0 && b == 1.0)) {
+        const sunrealtype *p = t ? x : y, *m = t ? y : x;      /* p - m */
+        for (int i = 0; i < REF_NEQ; i++) z[i] = p[i] - m[i];
+        return;
+    }
+    if ((t = (a == 1.0)) || b == 1.0) {                         /* c v1 + v2 */
+        sunrealtype c = t ? b : a;
+        const sunrealtype *v1 = t ? y : x, *v2 = t ? x : y;
+        for (int i = 0; i < REF_NEQ; i++) z[i] = c * v1[i] + v2[i];
+        return;
+    }
+    if ((t = (a == -1.0)) || b == -1.0) {                       /* c v1 - v2 */
+        sunrealtype c = t ? b : a;
+        const sunrealtype *v1 = t ? y : x, *v2 = t ? x : y;
+        for (int i = 0; i < REF_NEQ; i++) z[i] = c * v1[i] - v2[i];
+        return;
+    }
+    if (a == b) {
+        for (int i = 0; i < REF_NEQ; i++) z[i] = a * (x[i] + y[i]);
+        return;
+    }
+    if (a == -b) {
+        for (int i = 0; i < REF_NEQ; i++) z[i] = a * (x[i] - y[i]);
+        return;
+    }
+    for (int i = 0; i < REF_NEQ; i++) z[i] = a * x[i] + b * y[i];
+}
+
+static void vec_scale(sunrealtype c, N_Vector xv, N_Vector zv)
+{
+    const sunrealtype *x = VD(xv);
+    sunrealtype *z = VD(zv);
+    for (int i = 0; i < REF_NEQ; i++) z[i] = c * x[i];      /* c = +-1 exact */
+}
+
+static void vec_const(sunrealtype c, N_Vector zv)
+{
+    sunrealtype *z = VD(zv);
+    for (int i = 0; i < REF_NEQ; i++) z[i] = c;
+}
+
+static sunrealtype vec_wrmsnorm(N_Vector xv, N_Vector wv)
+{
+    const sunrealtype *x = VD(xv), *w = VD(wv);
+    sunrealtype sum = 0.0;
+    for (int i = 0; i < REF_NEQ; i++) {
+        sunrealtype p = x[i] * w[i];
+        sum += p * p;
+    }
+    return sqrt(sum / REF_NEQ);
+}
+
+static void vec_abs(N_Vector xv, N_Vector zv)
+{
+    const sunrealtype *x = VD(xv);
+    sunrealtype *z = VD(zv);
+    for (int i = 0; i < REF_NEQ; i++) z[i] = fabs(x[i]);
+}
+
+static void vec_inv(N_Vector xv, N_Vector zv)
+{
+    const sunrealtype *x = VD(xv);
+    sunrealtype *z = VD(zv);
+    for (int i = 0; i < REF_NEQ; i++) z[i] = 1.0 / x[i];
+}
+
+/* The fused operations. Left NULL, SUNDIALS' generic N_VScaleAddMulti and
+ * N_VLinearCombination loop over the linear sum (and scale) above, in that
+ * library's unoptimised build (objdump: its wrappers spill every argument
+ * to the stack). These are the same loops in one call; every case of the
+ * serial linear sum with b = 1 rounds as a x + y, hence the single form. */
+static int vec_scaleaddmulti(int nvec, sunrealtype *a, N_Vector xv, N_Vector *Y, N_Vector *Z)
+{
+    const sunrealtype *x = VD(xv);
+    for (int k = 0; k < nvec; k++) {
+        const sunrealtype *y = VD(Y[k]);
+        sunrealtype *z = VD(Z[k]);
+        for (int i = 0; i < REF_NEQ; i++) z[i] = a[k] * x[i] + y[i];
+    }
+    return 0;
+}
+
+static int vec_linearcombination(int nvec, sunrealtype *c, N_Vector *X, N_Vector zv)
+{
+    sunrealtype *z = VD(zv);
+    vec_scale(c[0], X[0], zv);
+    for (int k = 1; k < nvec; k++) {
+        const sunrealtype *x = VD(X[k]);
+        for (int i = 0; i < REF_NEQ; i++) z[i] += c[k] * x[i];
+    }
+    return 0;
+}
+
+static void vec_fast_ops(N_Vector v)
+{
+    v->ops->nvscaleaddmulti = vec_scaleaddmulti;
+    v->ops->nvlinearcombination = vec_linearcombination;
+    v->ops->nvlinearsum = vec_linearsum;
+    v->ops->nvscale = vec_scale;
+    v->ops->nvconst = vec_const;
+    v->ops->nvwrmsnorm = vec_wrmsnorm;
+    v->ops->nvabs = vec_abs;
+    v->ops->nvinv = vec_inv;
+}
+
+/* A fixed-size direct linear solver for CVODE's Newton matrix
+ * M = I - gamma J (3x3, held in the dense matrix o->A). SUNLinSol_Dense
+ * spent ~270 instructions a solve in general-n loops and accessors
+ * (callgrind: 7 % of bench-ref); this is the same LU with partial pivoting
+ * (the gaxpy form of SUNDIALS' denseGETRF/GETRS: the same pivots, operations
+ * and order), unrolled for REF_NEQ, so the results are unchanged bit for bit. */
+typedef struct { int piv[REF_NEQ]; } ls3_content;
+
+static SUNLinearSolver_Type ls3_type(SUNLinearSolver S)
+{
+    (void)S;
+    return SUNLINEARSOLVER_DIRECT;
+}
+
+static SUNLinearSolver_ID ls3_id(SUNLinearSolver S)
+{
+    (void)S;
+    return SUNLINEARSOLVER_CUSTOM;
+}
+
+static int ls3_setup(SUNLinearSolver S, SUNMatrix A)
+{
+    int *piv = ((ls3_content *)S->content)->piv;
+    sunrealtype **a = SM_CONTENT_D(A)->cols;      /* a[j][i]: column j, row i */
+    for (int k = 0; k < REF_NEQ; k++) {
+        sunrealtype *ck = a[k];
+        int l = k;
+        for (int i = k + 1; i < REF_NEQ; i++)
+            if (fabs(ck[i]) > fabs(ck[l])) l = i;
+        piv[k] = l;
+        if (ck[l] == 0.0) return SUNLS_LUFACT_FAIL;
+        if (l != k)
+            for (int j = 0; j < REF_NEQ; j++) {
+                sunrealtype t = a[j][l];
+                a[j][l] = a[j][k];
+                a[j][k] = t;
+            }
+        sunrealtype mult = 1.0 / ck[k];
+        for (int i = k + 1; i < REF_NEQ; i++) ck[i] *= mult;
+        for (int j = k + 1; j < REF_NEQ; j++) {
+            sunrealtype akj = a[j][k];
+            if (akj != 0.0)
+                for (int i = k + 1; i < REF_NEQ; i++) a[j][i] -= akj * ck[i];
+        }
+    }
+    return 0;
+}
+
+static int ls3_solve(SUNLinearSolver S, SUNMatrix A, N_Vector xv, N_Vector bv, sunrealtype tol)
+{
+    (void)tol;
+    const int *piv = ((ls3_content *)S->content)->piv;
+    sunrealtype **a = SM_CONTENT_D(A)->cols;
+    sunrealtype *b = NV_DATA_S(xv);
+    if (xv != bv) memcpy(b, NV_DATA_S(bv), REF_NEQ * sizeof *b);
+    for (int k = 0; k < REF_NEQ; k++)
+        if (piv[k] != k) {
+            sunrealtype t = b[k];
+            b[k] = b[piv[k]];
+            b[piv[k]] = t;
+        }
+    for (int k = 0; k < REF_NEQ - 1; k++)
+        for (int i = k + 1; i < REF_NEQ; i++) b[i] -= a[k][i] * b[k];
+    for (int k = REF_NEQ - 1; k > 0; k--) {
+        b[k] /= a[k][k];
+        for (int i = 0; i < k; i++) b[i] -= a[k][i] * b[k];
+    }
+    b[0] /= a[0][0];
+    return 0;
+}
+
+static int ls3_free(SUNLinearSolver S)
+{
+    if (!S) return 0;
+    free(S->content);
+    S->content = NULL;
+    SUNLinSolFreeEmpty(S);
+    return 0;
+}
+
+static SUNLinearSolver ls3_new(SUNContext ctx)
+{
+    SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+    if (!S) return NULL;
+    S->content = calloc(1, sizeof(ls3_content));
+    if (!S->content) {
+        SUNLinSolFreeEmpty(S);
+        return NULL;
+    }
+    S->ops->gettype = ls3_type;
+    S->ops->getid = ls3_id;
+    S->ops->setup = ls3_setup;
+    S->ops->solve = ls3_solve;
+    S->ops->free = ls3_free;
+    return S;
+}
 
 /* Right-hand side (ode.h): free flight or JKR contact with damping. */
 static int ode_rhs(sunrealtype t, N_Vector yv, N_Vector ydot, void *data)
@@ -157,6 +388,8 @@ int sandref_internal_ode_init(ref_ode *o, const sandref_config *cfg, double offs
     o->y = N_VNew_Serial(REF_NEQ, o->sunctx);
     o->atol = N_VNew_Serial(REF_NEQ, o->sunctx);
     if (!o->y || !o->atol) return sand_error(SAND_ENOMEM, "reference: N_VNew_Serial failed");
+    vec_fast_ops(o->y);
+    vec_fast_ops(o->atol);
     double atol = cfg->atol > 0 ? cfg->atol : cfg->rtol;
     for (int i = 0; i < REF_NEQ; i++) {
         NV_Ith_S(o->y, i) = y0[i];
@@ -173,8 +406,8 @@ int sandref_internal_ode_init(ref_ode *o, const sandref_config *cfg, double offs
     CV(CVodeSVtolerances(o->cvode, cfg->rtol, o->atol));
     o->A = SUNDenseMatrix(REF_NEQ, REF_NEQ, o->sunctx);
     if (!o->A) return sand_error(SAND_ENOMEM, "reference: SUNDenseMatrix failed");
-    o->LS = SUNLinSol_Dense(o->y, o->A, o->sunctx);
-    if (!o->LS) return sand_error(SAND_ENOMEM, "reference: SUNLinSol_Dense failed");
+    o->LS = ls3_new(o->sunctx);
+    if (!o->LS) return sand_error(SAND_ENOMEM, "reference: cannot create the linear solver");
     CV(CVodeSetLinearSolver(o->cvode, o->LS, o->A));
     CV(CVodeSetJacFn(o->cvode, ode_jac));
     CV(CVodeSetMaxNumSteps(o->cvode, 100000000L));
