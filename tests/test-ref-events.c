@@ -7,6 +7,7 @@
  * singularity of a(delta) at pull-off keeps the event time and energy
  * accurate (ode.h). */
 #include "config.h"
+#include <float.h>
 #include <math.h>
 #include "sandref.h"
 #include "tap.h"
@@ -44,7 +45,12 @@ static void check_pair(double r2, double vfac, int *ntests)
     tap_close(r.events[1].t - r.t_touch, t_up, 1e-8, "time to maximum compression vs quadrature");
     tap_close(r.t_contact, t_c, 1e-8, "contact time (touch to pull-off) vs quadrature");
     tap_close(r.delta_max, indep_delta(&q, xm), 1e-9, "maximum compression: V(delta_max) = E_in");
-    tap_close(r.events[2].delta, -p.delta_c, 1e-12, "pull-off at delta = -delta_c");
+    /* CVODE places a root within ttol = 100 uround (|t| + |h|) in time
+     * (cvode.c, cvRcheck3), |h| <= t: in the overlap the rebound speed
+     * times that, above 1e-12 of delta_c from ~30 v_crit. */
+    double ttol = 100.0 * DBL_EPSILON * 2.0 * r.events[2].t;
+    double tol_pull = fmax(1e-12, fabs(r.v_out) * ttol / p.delta_c);
+    tap_close(r.events[2].delta, -p.delta_c, tol_pull, "pull-off at delta = -delta_c (tol: the root's place)");
     /* The rebound carries the energy error (<= 10 rtol per step,
      * test-ref-energy) on a smaller energy: dv/v = dE / (2 E_out). */
     double E_out = 0.5 * p.mu * (v * v - vc * vc);
