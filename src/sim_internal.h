@@ -226,7 +226,9 @@ struct sand_sim {
  * on one thread (an OpenMP if clause that is false, or num_threads(1))
  * still ends in libgomp's team barrier, whose futex wake is a system
  * call; at ~10 loops a step that was 26 % of the paper's 330-grain cake
- * on this machine's virtualised kernel. */
+ * under a virtualised kernel (issue 12's machine). SIM_FOR_SCHEDULE names the
+ * OpenMP schedule (SIM_FOR: static); none changes a result, since each
+ * iteration writes only its own grain or contact. */
 #define SIM_PARALLEL_MIN 512
 #ifdef _OPENMP
 #include <omp.h>
@@ -236,16 +238,17 @@ static inline int sim_parallel(const sand_sim *sim, size_t count)
     return sim->nthreads > 1 && count >= SIM_PARALLEL_MIN;
 }
 #define SIM_PRAGMA(x) _Pragma(#x)
-#define SIM_FOR(sim, count, i, ...)                                                   \
+#define SIM_FOR_SCHEDULE(sim, count, i, sched, ...)                                    \
     do {                                                                              \
         size_t sim_for_n_ = (count);                                                  \
         if (sim_parallel((sim), sim_for_n_)) {                                        \
-            SIM_PRAGMA(omp parallel for schedule(static) num_threads(sim_threads(sim))) \
+            SIM_PRAGMA(omp parallel for schedule(sched) num_threads(sim_threads(sim))) \
             for (size_t i = 0; i < sim_for_n_; i++) __VA_ARGS__                       \
         } else {                                                                      \
             for (size_t i = 0; i < sim_for_n_; i++) __VA_ARGS__                       \
         }                                                                             \
     } while (0)
+#define SIM_FOR(sim, count, i, ...) SIM_FOR_SCHEDULE(sim, count, i, static, __VA_ARGS__)
 #else
 static inline int sim_threads(const sand_sim *sim) { (void)sim; return 1; }
 static inline int sim_parallel(const sand_sim *sim, size_t count) { (void)sim; (void)count; return 0; }
@@ -254,6 +257,7 @@ static inline int sim_parallel(const sand_sim *sim, size_t count) { (void)sim; (
         size_t sim_for_n_ = (count); \
         for (size_t i = 0; i < sim_for_n_; i++) __VA_ARGS__ \
     } while (0)
+#define SIM_FOR_SCHEDULE(sim, count, i, sched, ...) SIM_FOR(sim, count, i, __VA_ARGS__)
 #endif
 
 /* The minimum image of a separation d along axis k: on a periodic axis
