@@ -68,9 +68,14 @@ static void box_remap(sand_sim *sim, double dt)
 static void drift(sand_sim *sim, double dt)
 {
     size_t n = sim->n, nc = sim->nc;
+    /* Contact pointers turn with their grain (W07); walls do not turn.
+     * Each grain's turn as a matrix once per grain (sand_rotation), in the
+     * loop that moves it: one parallel region fewer a step. */
+    double (*A)[9] = (sim->state & SIM_STATE_POINTERS) ? sim->rot : NULL;
     SIM_FOR(sim, n, i, {
         sand_grain *g = &sim->g[i];
         for (int k = 0; k < 3; k++) g->x[k] += dt * g->v[k];
+        if (A) sand_rotation(A[i], g->w, dt);
     });
     if (sim->load) {
         /* Work of constant external loads: F.dx + T.dtheta (one sum, in
@@ -88,29 +93,26 @@ static void drift(sand_sim *sim, double dt)
         if (wl->mass > 0) wl->travel += dt * (wl->v[0] * wl->axis[0] + wl->v[1] * wl->axis[1] + wl->v[2] * wl->axis[2]);
     }
     if (sim->box_rate > 0) box_remap(sim, dt);
-    if (sim->state & SIM_STATE_POINTERS) {
-        /* Contact pointers turn with their grain (W07); walls do not turn.
-         * Each grain's turn as a matrix once per grain (sand_rotation). */
-        double (*A)[9] = sim->rot;
-        SIM_FOR(sim, n, i, { sand_rotation(A[i], sim->g[i].w, dt); });
-        SIM_FOR(sim, nc, k, {
-            sand_contact *q = &sim->c[k].pub;
-            sand_rotate_by(q->n1, A[sim->c[k].i]);
-            if (!q->j_is_wall) sand_rotate_by(q->n2, A[sim->c[k].j]);
-        });
-    }
-    if (sim->state & SIM_STATE_TWIST) {
-        /* The twisting angle integrates the relative spin about the normal. */
-        static const double zero[3] = {0, 0, 0};
-        SIM_FOR(sim, nc, k, {
-            sim_contact *c = &sim->c[k];
-            sand_contact *q = &c->pub;
+    /* Per contact, in one loop: the pointers turned by their grains'
+     * matrices, and the twisting angle integrating the relative spin
+     * about the normal. */
+    int twist = (sim->state & SIM_STATE_TWIST) != 0;
+    if (!A && !twist) return;
+    static const double zero[3] = {0, 0, 0};
+    SIM_FOR(sim, nc, k, {
+        sim_contact *c = &sim->c[k];
+        sand_contact *q = &c->pub;
+        if (A) {
+            sand_rotate_by(q->n1, A[c->i]);
+            if (!q->j_is_wall) sand_rotate_by(q->n2, A[c->j]);
+        }
+        if (twist) {
             const double *wi = sim->g[c->i].w;
             const double *wj = q->j_is_wall ? zero : sim->g[c->j].w;
             q->phi += dt * ((wi[0] - wj[0]) * q->n[0] + (wi[1] - wj[1]) * q->n[1] +
                             (wi[2] - wj[2]) * q->n[2]);
-        });
-    }
+        }
+    });
 }
 
 int sand_integrate_forces(sand_sim *s)
