@@ -435,9 +435,15 @@ int sand_cells_update(sand_sim *sim)
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(sim_threads(sim)) reduction(max : worst)
 #endif
-        for (size_t i = 0; i < n; i++) worst = fmax(worst, moved2(sim, i));
+        for (size_t i = 0; i < n; i++) {
+            double d = moved2(sim, i);
+            if (d > worst) worst = d;   /* not fmax: a libm call here */
+        }
     } else {
-        for (size_t i = 0; i < n; i++) worst = fmax(worst, moved2(sim, i));
+        for (size_t i = 0; i < n; i++) {
+            double d = moved2(sim, i);
+            if (d > worst) worst = d;
+        }
     }
     for (size_t w = 0; w < sim->nw; w++) {
         const double *x = sim->w[w].x, *b = sim->xw_built[w];
