@@ -345,13 +345,15 @@ def fig_compression_studies(res, data_dir, outdir):
              "C%d" % (2 + k), "--")
     axs[0].legend(fontsize=7, loc="upper left")
     axs[0].set_title("seeds, walls and cake size", fontsize=9)
-    for name in ("study-compress-speed", "study-compress-model"):
-        sel = study == name
-        for v in sorted(set(variant[sel])):
-            q = sel & (variant == v)
-            axs[1].plot(P[q], phi[q], "-" if name.endswith("speed") else ":", label=v)
+    sel = study == "study-compress-speed"
+    for k, v in enumerate(sorted(set(variant[sel]))):
+        band(axs[1], sel & (variant == v), "wall speed %s cm/s" % v[1:], "C%d" % k)
+    sel = study == "study-compress-model"
+    for v in sorted(set(variant[sel])):
+        q = sel & (variant == v)
+        axs[1].plot(P[q], phi[q], ":", label=v)
     axs[1].legend(fontsize=7, loc="upper left", ncol=2)
-    axs[1].set_title("wall speed [cm/s] and the model's parameters (seed 1)", fontsize=9)
+    axs[1].set_title("wall speed (seeds 1-3) and the model's parameters (seed 1)", fontsize=9)
     fig.tight_layout()
     return png(fig, outdir, "compression_studies")
 

@@ -154,13 +154,18 @@ static int st_seeds(val_ctx *c, val_row *r) { return study_seeds(c, r, "study-co
 static int st_plane(val_ctx *c, val_row *r) { return study_seeds(c, r, "study-compress-plane", "cake-compress-plane", 3); }
 
 /* Quasi-static: halving the wall speed must change phi(P) by less than
- * the seed-to-seed scatter (issue 10). */
+ * the seed-to-seed scatter (issue 10). Seeds 1-3 at each speed, the
+ * shift of their mean: at 10 kPa the paths of one cake at two speeds
+ * have parted, and one seed's shift there is the difference of two
+ * samples (seed 1: +0.019 then -0.016, 1.7 seed sd, after 9d6ccc1 moved
+ * its ulps), which one seed cannot tell from a rate effect. */
+#define SPEED_SEEDS 3
 static int st_speed(val_ctx *c, val_row *r)
 {
-    val_row_init(r, "study-compress-speed", "wall speed 5, 2.5, 1.25 cm/s: the largest change of phi(P) at 0.3-10 kPa "
-                 "over the seed-to-seed sd", "1");
+    val_row_init(r, "study-compress-speed", "wall speed 5, 2.5, 1.25 cm/s, seeds 1-3: the largest change of their mean "
+                 "phi(P) at 0.3-10 kPa over the seed-to-seed sd", "1");
     static const double v[] = {5.0, 2.5, 1.25};
-    double phi[3][VAL_COMPRESS_NP];
+    double phi[3][VAL_COMPRESS_NP][SPEED_SEEDS];
     for (int k = 0; k < 3; k++) {
         val_scene vs;
         val_scene_init(&vs, "cake-compress");
@@ -169,21 +174,27 @@ static int st_speed(val_ctx *c, val_row *r)
         val_scene_set(&vs, "time.duration=%g", 3e-4 * 5.0 / v[k]);
         char variant[32];
         snprintf(variant, sizeof variant, "v%g", v[k]);
-        val_compress m;
-        if (study_run(c, "study-compress-speed", variant, 1, &vs, &m)) {
-            r->status = VAL_FAIL;
-            val_note(r, "%g cm/s: %s", v[k], m.msg);
-            return 0;
+        for (int s = 0; s < SPEED_SEEDS; s++) {
+            val_compress m;
+            if (study_run(c, "study-compress-speed", variant, s + 1, &vs, &m)) {
+                r->status = VAL_FAIL;
+                val_note(r, "%g cm/s, seed %d: %s", v[k], s + 1, m.msg);
+                return 0;
+            }
+            for (int q = 0; q < VAL_COMPRESS_NP; q++) phi[k][q][s] = m.phi[q];
         }
-        for (int q = 0; q < VAL_COMPRESS_NP; q++) phi[k][q] = m.phi[q];
     }
     double worst = 0;
     for (int k = 1; k < 3; k++)
         for (int q = 0; q < VAL_COMPRESS_NP; q++) {
-            double d = fabs(phi[k][q] - phi[k - 1][q]) / (have_seed_sd ? seed_sd[q] : NAN);
-            if (d > worst || isnan(d)) worst = d;
-            val_note(r, "%g -> %g cm/s at %g kPa: %+.3g", v[k - 1], v[k], val_compress_p[q] / 1e3,
-                     phi[k][q] - phi[k - 1][q]);
+            /* the seeds' paired differences: their mean and its standard error */
+            double d[SPEED_SEEDS], mean, sd;
+            for (int s = 0; s < SPEED_SEEDS; s++) d[s] = phi[k][q][s] - phi[k - 1][q][s];
+            val_mean_sd(d, SPEED_SEEDS, &mean, &sd);
+            double x = fabs(mean) / (have_seed_sd ? seed_sd[q] : NAN);
+            if (x > worst || isnan(x)) worst = x;
+            val_note(r, "%g -> %g cm/s at %g kPa: %+.3g +- %.2g", v[k - 1], v[k], val_compress_p[q] / 1e3, mean,
+                     sd / sqrt((double)SPEED_SEEDS));
         }
     r->simulated = worst;
     r->analytic = 0;
