@@ -399,8 +399,8 @@ def fig_box(res, data_dir, outdir):
         q = t["pressure_Pa"] > 0
         if seed > 1:
             ax.loglog(t["filling_factor"][q], t["pressure_Pa"][q], "-", color="C0", lw=0.6, alpha=0.5)
-    if not ratio:
-        ratio, rates = {0: [(1, c)]}, [0]
+    if not ratio:   # no studies: the validation's quick run (seed 1 at 1e4 1/s)
+        ratio, rates = {1e4: [(1, c)]}, [1e4]
     ax.set_xlim(0.04, 0.65)
     ax.set_xticks([0.05, 0.1, 0.2, 0.3, 0.4, 0.5])
     ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
@@ -418,7 +418,8 @@ def fig_box(res, data_dir, outdir):
         for j, (seed, t) in enumerate(ratio[rate]):
             q = (t["filling_factor"] > 0.1) & (t["pressure_Pa"] > 0)
             rx.semilogy(t["filling_factor"][q], t["pressure_Pa"][q] / T(t["filling_factor"][q]), "-", color=col,
-                        lw=0.8, alpha=0.8, label="%g 1/s, %d seeds" % (rate, len(ratio[rate])) if j == 0 else None)
+                        lw=0.8, alpha=0.8, label="%g 1/s, %d seed%s" % (rate, len(ratio[rate]), "s" * (len(ratio[rate]) > 1))
+                        if j == 0 else None)
     rx.axhline(1, color="k")
     rx.axhspan(0.5, 2, color="k", alpha=0.08, label="a factor 2 (E_roll's radius unconfirmed)")
     rx.set_xlim(0.1, 0.55)
