@@ -21,11 +21,6 @@ int sandref_internal_curve_init(ref_curve *c, const sand_pair *p)
     return SAND_OK;
 }
 
-void sandref_internal_curve_free(ref_curve *c)
-{
-    (void)c;    /* nothing allocated since the Newton inversion */
-}
-
 double sandref_internal_curve_y(ref_curve *c, double delta)
 {
     const double yc = c->yc;
@@ -98,7 +93,6 @@ double sandref_curve_radius(const sand_pair *p, double delta)
     ref_curve c;
     if (sandref_internal_curve_init(&c, p)) return NAN;
     double y = delta >= -c.delta_c ? sandref_internal_curve_y(&c, delta) : NAN;
-    sandref_internal_curve_free(&c);
     return p->a0 * y * y;
 }
 
@@ -108,7 +102,6 @@ double sandref_curve_force(const sand_pair *p, double delta)
     if (sandref_internal_curve_init(&c, p)) return NAN;
     double F = delta >= -c.delta_c
         ? sandref_internal_curve_force_y(&c, sandref_internal_curve_y(&c, delta)) : NAN;
-    sandref_internal_curve_free(&c);
     return F;
 }
 
@@ -118,6 +111,5 @@ double sandref_curve_energy(const sand_pair *p, double delta)
     if (sandref_internal_curve_init(&c, p)) return NAN;
     double V = delta >= -c.delta_c
         ? sandref_internal_curve_energy_y(&c, sandref_internal_curve_y(&c, delta)) : NAN;
-    sandref_internal_curve_free(&c);
     return V;
 }

@@ -28,7 +28,6 @@ typedef struct ref_curve {
 } ref_curve;
 
 SANDREF_INTERNAL int sandref_internal_curve_init(ref_curve *c, const sand_pair *p);
-SANDREF_INTERNAL void sandref_internal_curve_free(ref_curve *c);
 
 /* y(delta) for any delta (see above); y < y_c beyond pull-off. */
 SANDREF_INTERNAL double sandref_internal_curve_y(ref_curve *c, double delta);

@@ -427,7 +427,6 @@ void sandref_internal_ode_free(ref_ode *o)
     if (o->y) N_VDestroy(o->y);
     if (o->atol) N_VDestroy(o->atol);
     if (o->sunctx) SUNContext_Free(&o->sunctx);
-    sandref_internal_curve_free(&o->curve);
     memset(o, 0, sizeof *o);
 }
 

@@ -60,7 +60,6 @@ int sandref_vibrate(const sandref_config *cfg, double A, int n_periods,
         s.V_eq = sandref_internal_curve_energy_y(&c, sandref_internal_curve_y(&c, p->delta0));
         double y_rel = sandref_internal_curve_y(&c, y[REF_DELTA]);
         res->E0 = sandref_internal_curve_energy_y(&c, y_rel) - s.V_eq;
-        sandref_internal_curve_free(&c);
     }
     /* Tolerance scales: the amplitude, its speed A omega, the energy E0;
      * the overlap is integrated about delta0, so that rtol refers to the

@@ -431,6 +431,8 @@ int sand_cells_update(sand_sim *sim)
         lim = (0.5 * sim->skin - dL) * (0.5 * sim->skin - dL);
     }
     size_t n = sim->n;
+    /* SIM_FOR has no reduction: the same loop twice, a region only when
+     * it has two threads (sim_internal.h) */
     if (sim_parallel(sim, n)) {
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(sim_threads(sim)) reduction(max : worst)

@@ -157,8 +157,9 @@ static int st_plane(val_ctx *c, val_row *r) { return study_seeds(c, r, "study-co
  * the seed-to-seed scatter (issue 10). Seeds 1-3 at each speed, the
  * shift of their mean: at 10 kPa the paths of one cake at two speeds
  * have parted, and one seed's shift there is the difference of two
- * samples (seed 1: +0.019 then -0.016, 1.7 seed sd, after 9d6ccc1 moved
- * its ulps), which one seed cannot tell from a rate effect. */
+ * samples (seed 1: +0.019 then -0.016, 1.7 seed sd, once the slip
+ * walk-back's tolerance moved its ulps), which one seed cannot tell from
+ * a rate effect. */
 #define SPEED_SEEDS 3
 static int st_speed(val_ctx *c, val_row *r)
 {
