@@ -83,6 +83,12 @@ SAND_INTERNAL extern const sim_channel sand_channel_damping;  /* sim_damping.c *
 /* The channels switched on, grouped by what they do (at prepare). */
 SAND_INTERNAL void sand_channels_prepare(sand_sim *sim);
 
+/* The JKR roots of contacts k .. k + m - 1 (m <= 4; sim_normal.c) at the
+ * overlaps of sim->pre, into sim->pre[].y: bit for bit the root the
+ * normal channel finds from each contact's last one, or 0 where that
+ * search falls back (no last root, near pull-off, beyond the break). */
+SAND_INTERNAL void sand_jkr_roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m);
+
 /* The springs of contact c (sim_springs.c; at least one spring channel
  * on): slips (the bits of the channels that slipped, into *slipped, and
  * each one's loss into loss[channel]; the caller takes them and their

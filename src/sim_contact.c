@@ -231,6 +231,10 @@ static void contact_remove(sand_sim *sim, size_t k)
     if (c->pub.j_is_wall) sim->wnb_c[c->nb] = -1;
     else sim->nb_c[c->nb] = -1;
     size_t last = sim->nc - 1;
+    if (sim->npre == sim->nc) {   /* during the evaluation: the last one's geometry moves too */
+        sim->pre[k] = sim->pre[last];
+        sim->npre--;
+    }
     if (k != last) {
         sim->c[k] = sim->c[last];
         sim->ce[k] = sim->ce[last];
@@ -457,18 +461,17 @@ static inline int exact_step(const sand_sim *sim, double delta_prev, double delt
 /* One existing contact, in parallel with the others: whether it breaks
  * (then nothing else), else its forces, its dissipative normal losses and
  * the energy of an exact step's fix, into its record e. */
-static void contact_eval(const sand_sim *sim, sim_contact *c, sim_ceval *e)
+static void contact_eval(const sand_sim *sim, sim_contact *c, const sim_pre *g, sim_ceval *e)
 {
     sand_contact *q = &c->pub;
-    double L, n[3];
-    double delta = pair_geometry(sim, c->i, c->j, q->j_is_wall, n, &L);
+    double delta = g->delta, L = g->L;
     e->broken = delta < -c->pc->p.delta_c;
     if (e->broken) {
         e->delta = delta;
-        memcpy(e->n, n, sizeof n);
+        memcpy(e->n, g->n, sizeof e->n);
         return;
     }
-    memcpy(q->n, n, sizeof n);
+    memcpy(q->n, g->n, sizeof q->n);
     double delta_prev = c->delta_prev, fn_prev[SAND_NCHANNELS];
     memcpy(fn_prev, c->fn, sizeof fn_prev);
     /* A step the integrator cannot do accurately (the normal channel's
@@ -520,7 +523,7 @@ static int contacts_update_serial(sand_sim *sim)
     uint64_t taken = 0;
     for (size_t k = 0; k < sim->nc;) {
         sim_ceval e;
-        contact_eval(sim, &sim->c[k], &e);
+        contact_eval(sim, &sim->c[k], &sim->pre[k], &e);
         if ((rc = contact_settle(sim, k, &e, &broke))) return rc;
         if (broke) continue;   /* the last contact is now k, not yet evaluated */
         apply(sim, &sim->c[k], &e);
@@ -528,25 +531,44 @@ static int contacts_update_serial(sand_sim *sim)
         k++;
     }
     evals_count(sim, taken);
+    sim->npre = 0;
     size_t old = sim->nc;
     if ((rc = contacts_scan(sim, 0))) return rc;
     for (size_t k = old; k < sim->nc; k++) apply(sim, &sim->c[k], &sim->ce[k]);   /* the new contacts */
     return SAND_OK;
 }
 
-int sand_contacts_update(sand_sim *sim)
+/* Every contact's geometry now, and its JKR root (sim->pre), four
+ * contacts at a time. */
+static void contacts_geometry(sand_sim *sim)
+{
+    size_t nc = sim->nc;
+    sim_pre *pre = sim->pre;
+    int jkr = (sim->channels & SAND_CH_NORMAL) != 0;
+    SIM_FOR(sim, (nc + 3) / 4, b, {
+        size_t k = 4 * b, m = nc - k < 4 ? nc - k : 4;
+        for (size_t l = 0; l < m; l++) {
+            const sim_contact *c = &sim->c[k + l];
+            sim_pre *g = &pre[k + l];
+            g->delta = pair_geometry(sim, c->i, c->j, c->pub.j_is_wall, g->n, &g->L);
+            g->y = 0.0;
+        }
+        if (jkr) sand_jkr_roots(sim, pre, k, m);
+    });
+    sim->npre = nc;
+}
+
+static int contacts_update(sand_sim *sim)
 {
     int rc, broke;
     size_t nc = sim->nc;
-    if (sand_grow((void **)&sim->ce, &sim->capce, nc + 1, sizeof *sim->ce)) return SAND_ENOMEM;
-    sim->virial[0] = sim->virial[1] = sim->virial[2] = 0.0;
     /* The records cost memory traffic that only threads repay. */
     if (!sim_parallel(sim, nc)) return contacts_update_serial(sim);
     /* Existing contacts: each evaluated on its own, in parallel (guided:
      * the contacts made late, appended at the end, are the ones that
      * slip and cost most; halves by index left one thread waiting 22 %
      * of the time on a 20,000-grain block) ... */
-    SIM_FOR_SCHEDULE(sim, nc, k, guided, { contact_eval(sim, &sim->c[k], &sim->ce[k]); });
+    SIM_FOR_SCHEDULE(sim, nc, k, guided, { contact_eval(sim, &sim->c[k], &sim->pre[k], &sim->ce[k]); });
     /* ... then, in their order, broken or settled: the losses, events and
      * fixes in the order of a serial loop, whatever the threads. */
     uint64_t taken = 0;
@@ -557,10 +579,24 @@ int sand_contacts_update(sand_sim *sim)
         k++;
     }
     evals_count(sim, taken);
+    sim->npre = 0;
     if ((rc = contacts_scan(sim, 0))) return rc;
     if (sim->periodic)
         for (size_t k = 0; k < sim->nc; k++) virial_add(sim, &sim->c[k], &sim->ce[k]);
     return forces_gather(sim);
+}
+
+int sand_contacts_update(sand_sim *sim)
+{
+    size_t nc = sim->nc;
+    if (sand_grow((void **)&sim->ce, &sim->capce, nc + 1, sizeof *sim->ce) ||
+        sand_grow((void **)&sim->pre, &sim->cappre, nc + 1, sizeof *sim->pre))
+        return SAND_ENOMEM;
+    sim->virial[0] = sim->virial[1] = sim->virial[2] = 0.0;
+    contacts_geometry(sim);
+    int rc = contacts_update(sim);
+    sim->npre = 0;
+    return rc;
 }
 
 int sand_contacts_initial(sand_sim *sim)

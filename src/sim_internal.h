@@ -67,6 +67,16 @@ typedef struct sim_ceval {
     unsigned char broken, exact;
 } sim_ceval;
 
+/* A contact's geometry at this step's evaluation, and the JKR root y of
+ * PD08 eq. 15 there (0: left to the normal channel). Found for every
+ * contact before any is evaluated (sand_contacts_update): the Newton
+ * steps of four contacts side by side overlap their divisions, for which
+ * one contact's chain of steps waits (23 % of the paper-size cake). */
+typedef struct sim_pre {
+    double n[3], delta, L;   /* pair_geometry's unit normal, overlap, distance */
+    double y;                /* sqrt(a/a0) at delta, as the normal channel finds it */
+} sim_pre;
+
 /* A velocity change to apply after the step (event energy corrections). */
 typedef struct sim_fix {
     size_t i, j;
@@ -160,6 +170,8 @@ struct sand_sim {
     size_t nc, capc;
     sim_ceval *ce;       /* [capce >= nc] each contact's last evaluation (scratch) */
     size_t capce;
+    sim_pre *pre;        /* [npre]: each contact's geometry and root, while it is evaluated */
+    size_t cappre, npre; /* npre: 0 outside the contacts' evaluation */
     unsigned char *scan; /* [n] grains with an open list entry now overlapping (scratch) */
     size_t capscan;
     /* Each grain's contacts in the contacts' order (CSR over grains: 2 k,

@@ -28,16 +28,31 @@ static void normal_pair(const sand_sim *sim, sim_pairc *pc)
  * F_c) by 4e-9 in velocity, against 3e-10 (the case lammps-sand-chain).
  * Near pull-off (g' small) or from a cold start, the foundation's
  * sand_jkr_radius, which is built to be robust there. */
+#define JKR_TOL 1e-15   /* a step below JKR_TOL y ends the search */
+#define JKR_ITER 8      /* steps before the fallback */
+
+/* One Newton step on g(y); *dg = g'(y) (the search falls back where it
+ * is below 0.5: near pull-off). The roots found alone and side by side
+ * take their steps here, so that both are the same to the bit. */
+static inline double jkr_step(double y, double w, double *dg)
+{
+    double y3 = y * y * y;
+    *dg = 4.0 * y3 - 2.0 / 3.0;
+    return (y3 * y - 2.0 / 3.0 * y - w) / *dg;
+}
+
+/* w = delta R / a0^2 of g(y) = y^4 - 2y/3 - w */
+static inline double jkr_w(const sand_pair *p, double delta) { return delta * p->R / (p->a0 * p->a0); }
+
 static double jkr_radius_warm(const sand_pair *p, double delta, double *y_io)
 {
-    double y = *y_io, w = delta * p->R / (p->a0 * p->a0);
+    double y = *y_io, w = jkr_w(p, delta);
     if (y > 0) {
-        for (int it = 0; it < 8; it++) {
-            double y3 = y * y * y, dg = 4.0 * y3 - 2.0 / 3.0;
+        for (int it = 0; it < JKR_ITER; it++) {
+            double dg, step = jkr_step(y, w, &dg);
             if (dg < 0.5) break;                  /* near pull-off: fall back */
-            double step = (y3 * y - 2.0 / 3.0 * y - w) / dg;
             y -= step;
-            if (fabs(step) <= 1e-15 * y) {
+            if (fabs(step) <= JKR_TOL * y) {
                 *y_io = y;
                 return p->a0 * y * y;
             }
@@ -49,13 +64,51 @@ static double jkr_radius_warm(const sand_pair *p, double delta, double *y_io)
     return a;
 }
 
+/* jkr_radius_warm's search for up to four contacts at once, each lane
+ * taking the steps it would take alone (a lane that has ended keeps its
+ * y); a lane whose search would fall back is left to it (y = 0). */
+void sand_jkr_roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m)
+{
+    double y[4] = {1, 1, 1, 1}, w[4] = {0};
+    int live[4] = {0}, done[4] = {0}, any = 0;
+    for (size_t l = 0; l < m; l++) {
+        const sim_contact *c = &sim->c[k + l];
+        const sand_pair *p = &c->pc->p;
+        pre[k + l].y = 0.0;
+        if (!(c->y > 0) || pre[k + l].delta < -p->delta_c) continue;
+        y[l] = c->y;
+        w[l] = jkr_w(p, pre[k + l].delta);
+        live[l] = 1;
+        any = 1;
+    }
+    for (int it = 0; it < JKR_ITER && any; it++) {
+        any = 0;
+        for (int l = 0; l < 4; l++) {
+            double dg, step = jkr_step(y[l], w[l], &dg);
+            double yn = y[l] - step;
+            int go = live[l] & !(dg < 0.5), end = fabs(step) <= JKR_TOL * yn;
+            y[l] = go ? yn : y[l];
+            done[l] |= go & end;
+            live[l] = go & !end;
+            any |= live[l];
+        }
+    }
+    for (size_t l = 0; l < m; l++)
+        if (done[l]) pre[k + l].y = y[l];
+}
+
 /* F(a) of PD08 eq. 13: F = 4 F_c ((a/a0)^3 - (a/a0)^(3/2)) = 4 F_c y^3 (y^3 - 1),
  * y^2 = a/a0. The potential is evaluated only when asked (normal_pot). */
 static double normal_force(const sand_sim *sim, sim_contact *c, double delta)
 {
-    (void)sim;
     const sand_pair *p = &c->pc->p;
-    double a = jkr_radius_warm(p, delta, &c->y);
+    double a;
+    const sim_pre *q = sim->npre && (size_t)(c - sim->c) < sim->npre ? &sim->pre[c - sim->c] : NULL;
+    if (q && q->y > 0 && q->delta == delta) {   /* found beforehand (sand_jkr_roots) */
+        c->y = q->y;
+        a = p->a0 * c->y * c->y;
+    } else
+        a = jkr_radius_warm(p, delta, &c->y);
     double y3 = c->y * c->y * c->y;
     c->pub.a = a;
     c->pub.F_n = 4.0 * p->Fc * y3 * (y3 - 1.0);

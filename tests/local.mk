@@ -45,6 +45,11 @@ tests_test_sim_channels_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-sim-channels
 tests_test_sim_cells_LDADD = $(TAP_LDADD)
 TESTS += tests/test-sim-cells
+# The JKR roots found four contacts at a time (issue 12).
+check_PROGRAMS += tests/test-jkr-roots
+tests_test_jkr_roots_LDADD = $(TAP_LDADD)
+tests_test_jkr_roots_LDFLAGS = $(TAP_STATIC)
+TESTS += tests/test-jkr-roots
 # Periodic boundaries (issue 14).
 check_PROGRAMS += tests/test-periodic
 tests_test_periodic_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)

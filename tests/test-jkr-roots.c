@@ -1,0 +1,115 @@
+/* test-jkr-roots.c — the JKR roots found four contacts at a time before
+ * the contacts are evaluated (sand_jkr_roots, issue 12) are, bit for bit,
+ * those the normal channel finds for one contact alone from the same warm
+ * start; where that search would fall back (no last root, near pull-off,
+ * beyond the break) the batch leaves the contact to it. Cases: roots
+ * warm-started from an overlap one step, many steps and far away, over
+ * the stable branch from the break to R/4, in lanes of 1 to 4. */
+#include "config.h"
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "sand.h"
+#include "sim_channel.h"
+#include "tap.h"
+#include "must.h"
+
+/* A uniform deviate in [0, 1) (xorshift64*: the same cases every run). */
+static double uniform(unsigned long long *s)
+{
+    *s ^= *s >> 12; *s ^= *s << 25; *s ^= *s >> 27;
+    return (double)((*s * 2685821657736338717ULL) >> 11) * 0x1.0p-53;
+}
+
+/* y = sqrt(a/a0) on the stable branch at delta (the foundation's root). */
+static double root(const sand_pair *p, double delta)
+{
+    double a;
+    if (sand_jkr_radius(p, delta, &a)) return 0.0;
+    return sqrt(a / p->a0);
+}
+
+int main(void)
+{
+    tap_plan(4);
+    sand_material si;
+    MUST(sand_material_preset("silica", &si));
+    sim_pairc pc;
+    memset(&pc, 0, sizeof pc);
+    MUST(sand_pair_init(&pc.p, &si, 0.6e-4, 0.6e-4));
+    const sand_pair *p = &pc.p;
+    sim_contact c[4];
+    sim_pre pre[4];
+    sand_sim sim;
+    memset(&sim, 0, sizeof sim);
+    memset(c, 0, sizeof c);
+    sim.c = c;
+    sim.nc = 4;
+    for (int l = 0; l < 4; l++) c[l].pc = &pc;
+
+    unsigned long long s = 0x9e3779b97f4a7c15ULL;
+    double lo = -p->delta_c, hi = 0.25 * p->R, d0 = p->delta0;
+    long cases = 0, common = 0, common_batched = 0, batched = 0, same = 0, fell_back_ok = 0, fell_back = 0, force_same = 0;
+    for (int trial = 0; trial < 50000; trial++) {
+        size_t m = 1 + (size_t)(4 * uniform(&s));
+        double y_warm[4], delta[4];
+        int near[4];
+        for (size_t l = 0; l < m; l++) {
+            /* overlaps over the branch, a few just past the break */
+            delta[l] = lo + (hi - lo) * pow(uniform(&s), 3) - 0.01 * d0 * (uniform(&s) < 0.02);
+            double u = uniform(&s), from;
+            near[l] = u < 0.5;
+            if (u < 0.5) from = delta[l] + 1e-4 * d0 * (uniform(&s) - 0.5);   /* a step's change */
+            else if (u < 0.8) from = delta[l] + 0.1 * d0 * (uniform(&s) - 0.5);
+            else if (u < 0.95) from = lo + (hi - lo) * uniform(&s);           /* anywhere */
+            else from = NAN;                                                   /* no last root */
+            y_warm[l] = isnan(from) ? 0.0 : root(p, fmax(from, lo));
+            c[l].y = y_warm[l];
+            pre[l].delta = delta[l];
+        }
+        sand_jkr_roots(&sim, pre, 0, m);
+        for (size_t l = 0; l < m; l++) {
+            /* alone: the normal channel with nothing found beforehand */
+            sim.npre = 0;
+            c[l].y = y_warm[l];
+            double F_alone = sand_channel_normal.normal(&sim, &c[l], delta[l]);
+            double y_alone = c[l].y;
+            cases++;
+            if (pre[l].y > 0) {
+                batched++;
+                same += memcmp(&pre[l].y, &y_alone, sizeof y_alone) == 0;
+                /* and the force from the root found beforehand */
+                sim.pre = pre;
+                sim.npre = 4;
+                c[l].y = y_warm[l];
+                double F = sand_channel_normal.normal(&sim, &c[l], delta[l]);
+                force_same += memcmp(&F, &F_alone, sizeof F) == 0 && memcmp(&c[l].y, &y_alone, sizeof y_alone) == 0;
+                sim.npre = 0;
+            } else {
+                /* left to the search alone, which falls back there to the
+                 * foundation's root */
+                double y_found = root(p, delta[l]);
+                if (!(delta[l] < lo)) {   /* past the break the engine asks no force */
+                    fell_back++;
+                    fell_back_ok += memcmp(&y_found, &y_alone, sizeof y_alone) == 0;
+                }
+            }
+            /* a step's change from a root away from pull-off (g' >= 0.6):
+             * the common case, which must be found side by side */
+            if (near[l] && !(delta[l] < lo) && 4 * y_alone * y_alone * y_alone - 2.0 / 3.0 >= 0.6) {
+                common++;
+                common_batched += pre[l].y > 0;
+            }
+        }
+    }
+    tap_ok(same == batched, "%ld of %ld roots found side by side are bit for bit those found alone", same, batched);
+    tap_ok(force_same == batched, "%ld of %ld forces from a root found beforehand are those found alone", force_same,
+           batched);
+    tap_ok(common == common_batched && common > 10000,
+           "%ld of %ld roots a step's change from the last, away from pull-off, found side by side (%ld of %ld cases in all)",
+           common_batched, common, batched, cases);
+    tap_ok(fell_back_ok == fell_back && fell_back > 1000,
+           "%ld of %ld left to the search alone are the foundation's root there: where it falls back (no warm start, "
+           "pull-off, a far start)", fell_back_ok, fell_back);
+    return tap_done();
+}
