@@ -514,6 +514,19 @@ static int contact_settle(sand_sim *sim, size_t k, const sim_ceval *e, int *brok
     return SAND_OK;
 }
 
+/* The geometry now of contacts k .. k + m - 1 (m <= 4), and their JKR
+ * roots (sim->pre), found side by side. */
+static void contacts_geometry(const sand_sim *sim, size_t k, size_t m)
+{
+    for (size_t l = 0; l < m; l++) {
+        const sim_contact *c = &sim->c[k + l];
+        sim_pre *g = &sim->pre[k + l];
+        g->delta = pair_geometry(sim, c->i, c->j, c->pub.j_is_wall, g->n, &g->L);
+        g->y = 0.0;
+    }
+    if (sim->channels & SAND_CH_NORMAL) sand_jkr_roots(sim, sim->pre, k, m);
+}
+
 /* One thread: each contact evaluated, settled and its force applied in
  * one pass (its record on the stack), as the threads' passes do it in
  * the same order. */
@@ -521,11 +534,23 @@ static int contacts_update_serial(sand_sim *sim)
 {
     int rc, broke;
     uint64_t taken = 0;
+    size_t found = 0;   /* sim->pre holds contacts k .. found - 1 */
     for (size_t k = 0; k < sim->nc;) {
+        if (k >= found) {
+            size_t m = sim->nc - k < 4 ? sim->nc - k : 4;
+            contacts_geometry(sim, k, m);
+            found = k + m;
+        }
         sim_ceval e;
         contact_eval(sim, &sim->c[k], &sim->pre[k], &e);
         if ((rc = contact_settle(sim, k, &e, &broke))) return rc;
-        if (broke) continue;   /* the last contact is now k, not yet evaluated */
+        if (broke) {
+            /* the last contact is now k, not yet evaluated (nor found,
+             * if it lay beyond) */
+            if (sim->nc >= found) contacts_geometry(sim, k, k < sim->nc);
+            else found = found < sim->nc ? found : sim->nc;
+            continue;
+        }
         apply(sim, &sim->c[k], &e);
         taken++;
         k++;
@@ -538,26 +563,6 @@ static int contacts_update_serial(sand_sim *sim)
     return SAND_OK;
 }
 
-/* Every contact's geometry now, and its JKR root (sim->pre), four
- * contacts at a time. */
-static void contacts_geometry(sand_sim *sim)
-{
-    size_t nc = sim->nc;
-    sim_pre *pre = sim->pre;
-    int jkr = (sim->channels & SAND_CH_NORMAL) != 0;
-    SIM_FOR(sim, (nc + 3) / 4, b, {
-        size_t k = 4 * b, m = nc - k < 4 ? nc - k : 4;
-        for (size_t l = 0; l < m; l++) {
-            const sim_contact *c = &sim->c[k + l];
-            sim_pre *g = &pre[k + l];
-            g->delta = pair_geometry(sim, c->i, c->j, c->pub.j_is_wall, g->n, &g->L);
-            g->y = 0.0;
-        }
-        if (jkr) sand_jkr_roots(sim, pre, k, m);
-    });
-    sim->npre = nc;
-}
-
 static int contacts_update(sand_sim *sim)
 {
     int rc, broke;
@@ -568,7 +573,10 @@ static int contacts_update(sand_sim *sim)
      * the contacts made late, appended at the end, are the ones that
      * slip and cost most; halves by index left one thread waiting 22 %
      * of the time on a 20,000-grain block) ... */
-    SIM_FOR_SCHEDULE(sim, nc, k, guided, { contact_eval(sim, &sim->c[k], &sim->pre[k], &sim->ce[k]); });
+    SIM_FOR_SCHEDULE(sim, (nc + 3) / 4, b, guided, {
+        contacts_geometry(sim, 4 * b, nc - 4 * b < 4 ? nc - 4 * b : 4);
+        for (size_t k = 4 * b; k < 4 * b + 4 && k < nc; k++) contact_eval(sim, &sim->c[k], &sim->pre[k], &sim->ce[k]);
+    });
     /* ... then, in their order, broken or settled: the losses, events and
      * fixes in the order of a serial loop, whatever the threads. */
     uint64_t taken = 0;
@@ -593,7 +601,7 @@ int sand_contacts_update(sand_sim *sim)
         sand_grow((void **)&sim->pre, &sim->cappre, nc + 1, sizeof *sim->pre))
         return SAND_ENOMEM;
     sim->virial[0] = sim->virial[1] = sim->virial[2] = 0.0;
-    contacts_geometry(sim);
+    sim->npre = nc;
     int rc = contacts_update(sim);
     sim->npre = 0;
     return rc;

@@ -15,19 +15,6 @@ static void normal_pair(const sand_sim *sim, sim_pairc *pc)
     pc->E_hyst = sand_jkr_potential(&pc->p, sand_jkr_radius_break(&pc->p)) - pc->U_touch;
 }
 
-/* The contact radius on the stable JKR branch, warm-started from the
- * contact's previous y = sqrt(a/a0): Newton on PD08 eq. 15 written as
- * g(y) = y^4 - 2y/3 - delta R/a0^2 = 0, convex and increasing for
- * y > 6^(-1/3), converges in two or three steps from the last step's
- * root. The test at 1e-15 y asks for one step more than quadratic
- * convergence needs for y (a third step in 9 of 10 calls), and is kept:
- * it carries y to where Newton's floating-point map stands still, so that
- * F is a function of delta to the last bit whatever the warm start. At
- * 1e-8 or 1e-9 y the ulps left depended on the contact's history, and
- * sand and sand-lammps then parted on the chain pulse (forces far below
- * F_c) by 4e-9 in velocity, against 3e-10 (the case lammps-sand-chain).
- * Near pull-off (g' small) or from a cold start, the foundation's
- * sand_jkr_radius, which is built to be robust there. */
 #define JKR_TOL 1e-15   /* a step below JKR_TOL y ends the search */
 #define JKR_ITER 8      /* steps before the fallback */
 
@@ -44,6 +31,19 @@ static inline double jkr_step(double y, double w, double *dg)
 /* w = delta R / a0^2 of g(y) = y^4 - 2y/3 - w */
 static inline double jkr_w(const sand_pair *p, double delta) { return delta * p->R / (p->a0 * p->a0); }
 
+/* The contact radius on the stable JKR branch, warm-started from the
+ * contact's previous y = sqrt(a/a0): Newton on PD08 eq. 15 written as
+ * g(y) = y^4 - 2y/3 - delta R/a0^2 = 0, convex and increasing for
+ * y > 6^(-1/3), converges in two or three steps from the last step's
+ * root. The test at 1e-15 y asks for one step more than quadratic
+ * convergence needs for y (a third step in 9 of 10 calls), and is kept:
+ * it carries y to where Newton's floating-point map stands still, so that
+ * F is a function of delta to the last bit whatever the warm start. At
+ * 1e-8 or 1e-9 y the ulps left depended on the contact's history, and
+ * sand and sand-lammps then parted on the chain pulse (forces far below
+ * F_c) by 4e-9 in velocity, against 3e-10 (the case lammps-sand-chain).
+ * Near pull-off (g' small) or from a cold start, the foundation's
+ * sand_jkr_radius, which is built to be robust there. */
 static double jkr_radius_warm(const sand_pair *p, double delta, double *y_io)
 {
     double y = *y_io, w = jkr_w(p, delta);
