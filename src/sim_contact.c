@@ -183,7 +183,8 @@ static inline double pair_geometry(const sand_sim *sim, size_t i, size_t j, int 
  * distance L) from every channel that is on, into its record e; each
  * channel keeps in c what the next step needs. Touches c and e alone
  * (contacts are evaluated in parallel); contact_take does the rest. */
-static void contact_force(const sand_sim *sim, sim_contact *c, sim_ceval *e, double delta, double L)
+static void contact_force(const sand_sim *sim, sim_contact *c, sim_ceval *e, sim_cflag *fl, double delta,
+                          double L)
 {
     sand_contact *q = &c->pub;
     double Fn = 0.0;
@@ -197,8 +198,8 @@ static void contact_force(const sand_sim *sim, sim_contact *c, sim_ceval *e, dou
         e->f[k] = Fn * q->n[k];
         e->ti[k] = e->tj[k] = 0.0;
     }
-    e->slipped = 0;
-    if (sim->n_spring) sand_springs_update(sim, c, L, e->f, e->ti, e->tj, e->loss, &e->slipped);
+    fl->slipped = 0;
+    if (sim->n_spring) sand_springs_update(sim, c, L, e->f, e->ti, e->tj, e->loss, &fl->slipped);
     c->delta_prev = delta;
 }
 
@@ -211,11 +212,11 @@ static void evals_count(sand_sim *sim, uint64_t n)
 
 /* The serial part of an evaluation, in the contacts' order: the slips'
  * losses and events. */
-static int contact_take(sand_sim *sim, const sim_contact *c, const sim_ceval *e)
+static int contact_take(sand_sim *sim, const sim_contact *c, const sim_ceval *e, unsigned slipped)
 {
-    for (int m = 0; e->slipped && m < sim->n_spring; m++) {
+    for (int m = 0; slipped && m < sim->n_spring; m++) {
         int k = sim->on_spring[m];
-        if (!(e->slipped & 1u << k)) continue;
+        if (!(slipped & 1u << k)) continue;
         sim->e.diss[k] += e->loss[k];
         sim->counts.events[k]++;
         int rc = sand_event_push(sim, sim->rows[k]->info.event, c->i, c->j, c->pub.j_is_wall, e->loss[k]);
@@ -238,6 +239,7 @@ static void contact_remove(sand_sim *sim, size_t k)
     if (k != last) {
         sim->c[k] = sim->c[last];
         sim->ce[k] = sim->ce[last];
+        sim->cf[k] = sim->cf[last];
         sim_contact *m = &sim->c[k];
         if (m->pub.j_is_wall) sim->wnb_c[m->nb] = (long)k;
         else sim->nb_c[m->nb] = (long)k;
@@ -258,7 +260,8 @@ static sim_contact *contact_new(sand_sim *sim, size_t i, size_t j, int wall, lon
                                 const double n[3], double delta)
 {
     if (sand_grow((void **)&sim->c, &sim->capc, sim->nc + 1, sizeof *sim->c) ||
-        sand_grow((void **)&sim->ce, &sim->capce, sim->nc + 1, sizeof *sim->ce))
+        sand_grow((void **)&sim->ce, &sim->capce, sim->nc + 1, sizeof *sim->ce) ||
+        sand_grow((void **)&sim->cf, &sim->capcf, sim->nc + 1, sizeof *sim->cf))
         return NULL;
     size_t k = sim->nc++;
     sim_contact *c = &sim->c[k];
@@ -322,9 +325,10 @@ static int contact_form(sand_sim *sim, size_t i, size_t j, int wall, long nb,
 
     sim_contact *c = contact_new(sim, i, j, wall, nb, n, delta);
     if (!c) return SAND_ENOMEM;
-    contact_force(sim, c, &sim->ce[c - sim->c], delta, L);
+    sim_cflag fl;
+    contact_force(sim, c, &sim->ce[c - sim->c], &fl, delta, L);
     evals_count(sim, 1);
-    int rc = contact_take(sim, c, &sim->ce[c - sim->c]);
+    int rc = contact_take(sim, c, &sim->ce[c - sim->c], fl.slipped);
     if (rc) return rc;
     sim->counts.made++;
     rc = sand_event_push(sim, SAND_EV_MADE, c->i, c->j, wall, 0.0);
@@ -461,12 +465,12 @@ static inline int exact_step(const sand_sim *sim, double delta_prev, double delt
 /* One existing contact, in parallel with the others: whether it breaks
  * (then nothing else), else its forces, its dissipative normal losses and
  * the energy of an exact step's fix, into its record e. */
-static void contact_eval(const sand_sim *sim, sim_contact *c, const sim_pre *g, sim_ceval *e)
+static void contact_eval(const sand_sim *sim, sim_contact *c, const sim_pre *g, sim_ceval *e, sim_cflag *fl)
 {
     sand_contact *q = &c->pub;
     double delta = g->delta, L = g->L;
-    e->broken = delta < -c->pc->p.delta_c;
-    if (e->broken) {
+    fl->broken = delta < -c->pc->p.delta_c;
+    if (fl->broken) {
         e->delta = delta;
         memcpy(e->n, g->n, sizeof e->n);
         return;
@@ -481,13 +485,14 @@ static void contact_eval(const sand_sim *sim, sim_contact *c, const sim_pre *g, 
      * other steps. */
     int exact = exact_step(sim, delta_prev, delta);
     double V_prev = exact ? normal_pot(sim, c) : 0.0;
-    contact_force(sim, c, e, delta, L);
+    contact_force(sim, c, e, fl, delta, L);
     double dd = delta - delta_prev;
     for (int m = 0; m < sim->n_dnorm; m++) {
         int k = sim->on_dnorm[m];
         e->loss[k] = sim_work_against(sim, fn_prev[k], c->fn[k], dd);
     }
-    e->exact = (unsigned char)exact;
+    if (sim->n_dnorm) fl->dloss = e->loss[sim->on_dnorm[0]];
+    fl->exact = (unsigned char)exact;
     if (exact) {
         e->sign = delta > delta_prev ? -1.0 : 1.0;
         e->dE = (V_prev - normal_pot(sim, c)) +
@@ -498,15 +503,16 @@ static void contact_eval(const sand_sim *sim, sim_contact *c, const sim_pre *g, 
 /* The serial part of contact k's evaluation e, in the contacts' order:
  * broken (then *broke = 1: the last contact is now k), or its slips,
  * losses and fix taken. */
-static int contact_settle(sand_sim *sim, size_t k, const sim_ceval *e, int *broke)
+static int contact_settle(sand_sim *sim, size_t k, const sim_ceval *e, const sim_cflag *fl, int *broke)
 {
     int rc;
-    *broke = e->broken;
-    if (e->broken) return contact_break(sim, k, e->delta, e->n);
+    *broke = fl->broken;
+    if (fl->broken) return contact_break(sim, k, e->delta, e->n);
     sim_contact *c = &sim->c[k];
-    if (e->slipped && (rc = contact_take(sim, c, e))) return rc;
-    for (int m = 0; m < sim->n_dnorm; m++) sim->e.diss[sim->on_dnorm[m]] += e->loss[sim->on_dnorm[m]];
-    if (e->exact) {
+    if (fl->slipped && (rc = contact_take(sim, c, e, fl->slipped))) return rc;
+    if (sim->n_dnorm) sim->e.diss[sim->on_dnorm[0]] += fl->dloss;
+    for (int m = 1; m < sim->n_dnorm; m++) sim->e.diss[sim->on_dnorm[m]] += e->loss[sim->on_dnorm[m]];
+    if (fl->exact) {
         sim_fix f = fix_of(c, e->sign);
         f.dE = e->dE;
         if ((rc = fix_push(sim, &f))) return rc;
@@ -542,8 +548,9 @@ static int contacts_update_serial(sand_sim *sim)
             found = k + m;
         }
         sim_ceval e;
-        contact_eval(sim, &sim->c[k], &sim->pre[k], &e);
-        if ((rc = contact_settle(sim, k, &e, &broke))) return rc;
+        sim_cflag fl;
+        contact_eval(sim, &sim->c[k], &sim->pre[k], &e, &fl);
+        if ((rc = contact_settle(sim, k, &e, &fl, &broke))) return rc;
         if (broke) {
             /* the last contact is now k, not yet evaluated (nor found,
              * if it lay beyond) */
@@ -575,13 +582,13 @@ static int contacts_update(sand_sim *sim)
      * of the time on a 20,000-grain block) ... */
     SIM_FOR_SCHEDULE(sim, (nc + 3) / 4, b, guided, {
         contacts_geometry(sim, 4 * b, nc - 4 * b < 4 ? nc - 4 * b : 4);
-        for (size_t k = 4 * b; k < 4 * b + 4 && k < nc; k++) contact_eval(sim, &sim->c[k], &sim->pre[k], &sim->ce[k]);
+        for (size_t k = 4 * b; k < 4 * b + 4 && k < nc; k++) contact_eval(sim, &sim->c[k], &sim->pre[k], &sim->ce[k], &sim->cf[k]);
     });
     /* ... then, in their order, broken or settled: the losses, events and
      * fixes in the order of a serial loop, whatever the threads. */
     uint64_t taken = 0;
     for (size_t k = 0; k < sim->nc;) {
-        if ((rc = contact_settle(sim, k, &sim->ce[k], &broke))) return rc;
+        if ((rc = contact_settle(sim, k, &sim->ce[k], &sim->cf[k], &broke))) return rc;
         if (broke) continue;   /* the last contact, evaluated, is now k */
         taken++;
         k++;
@@ -598,6 +605,7 @@ int sand_contacts_update(sand_sim *sim)
 {
     size_t nc = sim->nc;
     if (sand_grow((void **)&sim->ce, &sim->capce, nc + 1, sizeof *sim->ce) ||
+        sand_grow((void **)&sim->cf, &sim->capcf, nc + 1, sizeof *sim->cf) ||
         sand_grow((void **)&sim->pre, &sim->cappre, nc + 1, sizeof *sim->pre))
         return SAND_ENOMEM;
     sim->virial[0] = sim->virial[1] = sim->virial[2] = 0.0;

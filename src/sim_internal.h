@@ -63,9 +63,20 @@ typedef struct sim_ceval {
                                     channels', the slipped springs' */
     double dE;                   /* exact step: the energy its fix adds ... */
     double sign;                 /* ... and the fix's direction */
+} sim_ceval;
+
+/* What the serial pass reads of every contact's evaluation; the record
+ * (sim_ceval) it reads only for a contact that broke, slipped or took an
+ * exact step. Kept apart: on two threads, each cache line the pass reads
+ * of the records the other core wrote costs that core a transfer when it
+ * writes the line again (~200 ns core to core on issue 12's machine),
+ * and the pass reading the records took the speed-up at 20,000 grains
+ * to none. */
+typedef struct sim_cflag {
+    double dloss;                /* the first dissipative normal channel's loss */
     unsigned slipped;            /* springs (bits) that slipped */
     unsigned char broken, exact;
-} sim_ceval;
+} sim_cflag;
 
 /* A contact's geometry at this step's evaluation, and the JKR root y of
  * PD08 eq. 15 there (0: left to the normal channel). Found for every
@@ -170,6 +181,8 @@ struct sand_sim {
     size_t nc, capc;
     sim_ceval *ce;       /* [capce >= nc] each contact's last evaluation (scratch) */
     size_t capce;
+    sim_cflag *cf;       /* [capcf >= nc] ... and what the serial pass reads of it */
+    size_t capcf;
     sim_pre *pre;        /* [npre]: each contact's geometry and root, while it is evaluated */
     size_t cappre, npre; /* npre: 0 outside the contacts' evaluation */
     unsigned char *scan; /* [n] grains with an open list entry now overlapping (scratch) */
