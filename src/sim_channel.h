@@ -98,6 +98,19 @@ SAND_INTERNAL void sand_jkr_roots(const sand_sim *sim, sim_pre *pre, size_t k, s
 SAND_INTERNAL void sand_springs_update(const sand_sim *sim, sim_contact *c, double L, double f[3],
                                        double ti[3], double tj[3], double loss[SAND_NCHANNELS],
                                        unsigned *slipped);
+/* sand_springs_update in parts, for contacts taken side by side: begin
+ * (the state the drift left, into t and its copy pre), the rolling slips
+ * of up to four contacts (slipped[l]: SAND_CH_ROLL or 0; only when the
+ * rolling channel is the first spring on), and finish (the other slips,
+ * the losses, the forces; taken: the channels whose slips were taken
+ * already, their bits in *slipped). */
+SAND_INTERNAL void sand_springs_begin(const sand_sim *sim, sim_contact *c, double L, sim_tangent *t,
+                                      sim_tangent *pre);
+SAND_INTERNAL void sand_springs_roll4(const sand_sim *sim, sim_contact *const c[4], sim_tangent *const t[4], size_t m,
+                                      unsigned slipped[4]);
+SAND_INTERNAL void sand_springs_finish(const sand_sim *sim, sim_contact *c, sim_tangent *t, const sim_tangent *pre,
+                                       unsigned taken, double f[3], double ti[3], double tj[3],
+                                       double loss[SAND_NCHANNELS], unsigned *slipped);
 /* The energy the springs of contact c leave when it breaks after a drift
  * to the normal n: their energy at the last evaluation less the work
  * they did over the drift by the integrator's rule (only the old forces

@@ -183,8 +183,7 @@ static inline double pair_geometry(const sand_sim *sim, size_t i, size_t j, int 
  * distance L) from every channel that is on, into its record e; each
  * channel keeps in c what the next step needs. Touches c and e alone
  * (contacts are evaluated in parallel); contact_take does the rest. */
-static void contact_force(const sand_sim *sim, sim_contact *c, sim_ceval *e, sim_cflag *fl, double delta,
-                          double L)
+static void contact_normal(const sand_sim *sim, sim_contact *c, sim_ceval *e, sim_cflag *fl, double delta)
 {
     sand_contact *q = &c->pub;
     double Fn = 0.0;
@@ -199,6 +198,12 @@ static void contact_force(const sand_sim *sim, sim_contact *c, sim_ceval *e, sim
         e->ti[k] = e->tj[k] = 0.0;
     }
     fl->slipped = 0;
+}
+
+static void contact_force(const sand_sim *sim, sim_contact *c, sim_ceval *e, sim_cflag *fl, double delta,
+                          double L)
+{
+    contact_normal(sim, c, e, fl, delta);
     if (sim->n_spring) sand_springs_update(sim, c, L, e->f, e->ti, e->tj, e->loss, &fl->slipped);
     c->delta_prev = delta;
 }
@@ -462,42 +467,93 @@ static inline int exact_step(const sand_sim *sim, double delta_prev, double delt
     return 0;
 }
 
-/* One existing contact, in parallel with the others: whether it breaks
- * (then nothing else), else its forces, its dissipative normal losses and
- * the energy of an exact step's fix, into its record e. */
-static void contact_eval(const sand_sim *sim, sim_contact *c, const sim_pre *g, sim_ceval *e, sim_cflag *fl)
+/* What an existing contact's evaluation carries from its first part to
+ * its last (contacts_eval). */
+typedef struct eval_state {
+    double delta, L, delta_prev, V_prev, fn_prev[SAND_NCHANNELS];
+    int exact;
+    sim_tangent t, pre;   /* the springs' state, and as the drift left it */
+} eval_state;
+
+/* The first part of an existing contact's evaluation (the contacts are
+ * evaluated in parallel): whether it breaks (then nothing else: 0), else
+ * its normal forces into its record e. */
+static int eval_begin(const sand_sim *sim, sim_contact *c, const sim_pre *g, sim_ceval *e, sim_cflag *fl,
+                      eval_state *s)
 {
     sand_contact *q = &c->pub;
-    double delta = g->delta, L = g->L;
-    fl->broken = delta < -c->pc->p.delta_c;
+    s->delta = g->delta;
+    s->L = g->L;
+    fl->broken = s->delta < -c->pc->p.delta_c;
     if (fl->broken) {
-        e->delta = delta;
+        e->delta = s->delta;
         memcpy(e->n, g->n, sizeof e->n);
-        return;
+        return 0;
     }
     memcpy(q->n, g->n, sizeof q->n);
-    double delta_prev = c->delta_prev, fn_prev[SAND_NCHANNELS];
-    memcpy(fn_prev, c->fn, sizeof fn_prev);
+    s->delta_prev = c->delta_prev;
+    memcpy(s->fn_prev, c->fn, sizeof s->fn_prev);
     /* A step the integrator cannot do accurately (the normal channel's
      * near touch, sim_normal.c) gets the exact work V(delta_prev) -
      * V(delta) instead of its own (only where the integrator's kinetic
      * change is its weighted work: Verlet, not Euler). One comparison on
      * other steps. */
-    int exact = exact_step(sim, delta_prev, delta);
-    double V_prev = exact ? normal_pot(sim, c) : 0.0;
-    contact_force(sim, c, e, fl, delta, L);
-    double dd = delta - delta_prev;
+    s->exact = exact_step(sim, s->delta_prev, s->delta);
+    s->V_prev = s->exact ? normal_pot(sim, c) : 0.0;
+    contact_normal(sim, c, e, fl, s->delta);
+    return 1;
+}
+
+/* Its last part, after the springs: its dissipative normal losses and the
+ * energy of an exact step's fix. */
+static void eval_end(const sand_sim *sim, sim_contact *c, sim_ceval *e, sim_cflag *fl, const eval_state *s)
+{
+    c->delta_prev = s->delta;
+    double dd = s->delta - s->delta_prev;
     for (int m = 0; m < sim->n_dnorm; m++) {
         int k = sim->on_dnorm[m];
-        e->loss[k] = sim_work_against(sim, fn_prev[k], c->fn[k], dd);
+        e->loss[k] = sim_work_against(sim, s->fn_prev[k], c->fn[k], dd);
     }
     if (sim->n_dnorm) fl->dloss = e->loss[sim->on_dnorm[0]];
-    fl->exact = (unsigned char)exact;
-    if (exact) {
-        e->sign = delta > delta_prev ? -1.0 : 1.0;
-        e->dE = (V_prev - normal_pot(sim, c)) +
-                sim_work_against(sim, normal_force_of(sim, fn_prev), normal_force_of(sim, c->fn), dd);
+    fl->exact = (unsigned char)s->exact;
+    if (s->exact) {
+        e->sign = s->delta > s->delta_prev ? -1.0 : 1.0;
+        e->dE = (s->V_prev - normal_pot(sim, c)) +
+                sim_work_against(sim, normal_force_of(sim, s->fn_prev), normal_force_of(sim, c->fn), dd);
     }
+}
+
+/* Existing contacts k .. k + m - 1 (m <= 4, their geometry in sim->pre)
+ * evaluated into e[0 .. m), fl[0 .. m), each touching only itself and its
+ * record; their rolling slips side by side (sand_springs_roll4). */
+static void contacts_eval(const sand_sim *sim, size_t k, size_t m, sim_ceval *e, sim_cflag *fl)
+{
+    eval_state s[4];
+    sim_contact *cs[4] = {0};
+    sim_tangent *ts[4] = {0};
+    size_t live[4], n = 0;
+    for (size_t l = 0; l < m; l++)
+        if (eval_begin(sim, &sim->c[k + l], &sim->pre[k + l], &e[l], &fl[l], &s[l])) live[n++] = l;
+    if (sim->n_spring) {
+        unsigned taken = 0, rolled[4];
+        for (size_t i = 0; i < n; i++) {
+            size_t l = live[i];
+            cs[i] = &sim->c[k + l];
+            ts[i] = &s[l].t;
+            sand_springs_begin(sim, cs[i], s[l].L, &s[l].t, &s[l].pre);
+        }
+        if (sim->channels & SAND_CH_ROLL) {   /* the first spring: its slips taken first */
+            sand_springs_roll4(sim, cs, ts, n, rolled);
+            taken = SAND_CH_ROLL;
+            for (size_t i = 0; i < n; i++) fl[live[i]].slipped = rolled[i];
+        }
+        for (size_t i = 0; i < n; i++) {
+            size_t l = live[i];
+            sand_springs_finish(sim, cs[i], &s[l].t, &s[l].pre, taken, e[l].f, e[l].ti, e[l].tj, e[l].loss,
+                                &fl[l].slipped);
+        }
+    }
+    for (size_t i = 0; i < n; i++) eval_end(sim, &sim->c[k + live[i]], &e[live[i]], &fl[live[i]], &s[live[i]]);
 }
 
 /* The serial part of contact k's evaluation e, in the contacts' order:
@@ -540,27 +596,37 @@ static int contacts_update_serial(sand_sim *sim)
 {
     int rc, broke;
     uint64_t taken = 0;
-    size_t found = 0;   /* sim->pre holds contacts k .. found - 1 */
-    for (size_t k = 0; k < sim->nc;) {
-        if (k >= found) {
-            size_t m = sim->nc - k < 4 ? sim->nc - k : 4;
-            contacts_geometry(sim, k, m);
-            found = k + m;
+    for (size_t b = 0; b < sim->nc;) {
+        /* a block of four evaluated, then settled and applied in order */
+        size_t m = sim->nc - b < 4 ? sim->nc - b : 4;
+        sim_ceval e[4];
+        sim_cflag fl[4];
+        contacts_geometry(sim, b, m);
+        contacts_eval(sim, b, m, e, fl);
+        for (size_t i = 0; i < m;) {
+            size_t k = b + i;
+            if ((rc = contact_settle(sim, k, &e[i], &fl[i], &broke))) return rc;
+            if (broke) {
+                /* the last contact is now k: evaluated if it was in this
+                 * block (its record moves too, the block ends before its
+                 * old place), else evaluated now */
+                size_t last = sim->nc;
+                if (last == k) m = i;
+                else if (last < b + m) {
+                    e[i] = e[last - b];
+                    fl[i] = fl[last - b];
+                    m = last - b;
+                } else {
+                    contacts_geometry(sim, k, 1);
+                    contacts_eval(sim, k, 1, &e[i], &fl[i]);
+                }
+                continue;
+            }
+            apply(sim, &sim->c[k], &e[i]);
+            taken++;
+            i++;
         }
-        sim_ceval e;
-        sim_cflag fl;
-        contact_eval(sim, &sim->c[k], &sim->pre[k], &e, &fl);
-        if ((rc = contact_settle(sim, k, &e, &fl, &broke))) return rc;
-        if (broke) {
-            /* the last contact is now k, not yet evaluated (nor found,
-             * if it lay beyond) */
-            if (sim->nc >= found) contacts_geometry(sim, k, k < sim->nc);
-            else found = found < sim->nc ? found : sim->nc;
-            continue;
-        }
-        apply(sim, &sim->c[k], &e);
-        taken++;
-        k++;
+        b += m;
     }
     evals_count(sim, taken);
     sim->npre = 0;
@@ -581,8 +647,9 @@ static int contacts_update(sand_sim *sim)
      * slip and cost most; halves by index left one thread waiting 22 %
      * of the time on a 20,000-grain block) ... */
     SIM_FOR_SCHEDULE(sim, (nc + 3) / 4, b, guided, {
-        contacts_geometry(sim, 4 * b, nc - 4 * b < 4 ? nc - 4 * b : 4);
-        for (size_t k = 4 * b; k < 4 * b + 4 && k < nc; k++) contact_eval(sim, &sim->c[k], &sim->pre[k], &sim->ce[k], &sim->cf[k]);
+        size_t m = nc - 4 * b < 4 ? nc - 4 * b : 4;
+        contacts_geometry(sim, 4 * b, m);
+        contacts_eval(sim, 4 * b, m, &sim->ce[4 * b], &sim->cf[4 * b]);
     });
     /* ... then, in their order, broken or settled: the losses, events and
      * fixes in the order of a serial loop, whatever the threads. */

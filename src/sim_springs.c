@@ -76,20 +76,25 @@ static inline int beyond(const double s[3], double lim, double R)
  * that zeta is unchanged (to first order; repeated for the
  * normalisation). A plane (r_j -> inf): n2 stays, its contact point r_j
  * n2 moves by the limit of -back xi, sw -= back xi. */
-static void roll_back(const sand_sim *sim, sim_contact *c, sim_tangent *t, double lim)
+static inline void roll_step(const sand_sim *sim, sim_contact *c, sim_tangent *t, double lim)
 {
     sand_contact *q = &c->pub;
-    for (int it = 0; it < 4 && beyond(t->xi, lim, c->pc->p.R); it++) {
-        double back = 1.0 - lim / sqrt(sand_dot3(t->xi, t->xi));
-        for (int k = 0; k < 3; k++) {
-            q->n1[k] -= back * t->xi[k] / t->ri;
-            if (t->plane) c->sw[k] -= back * t->xi[k];
-            else q->n2[k] -= back * t->xi[k] / t->rj;
-        }
-        sand_normalize3(q->n1);
-        if (!t->plane) sand_normalize3(q->n2);
-        springs_state(sim, c, t);
+    double back = 1.0 - lim / sqrt(sand_dot3(t->xi, t->xi));
+    for (int k = 0; k < 3; k++) {
+        q->n1[k] -= back * t->xi[k] / t->ri;
+        if (t->plane) c->sw[k] -= back * t->xi[k];
+        else q->n2[k] -= back * t->xi[k] / t->rj;
     }
+    sand_normalize3(q->n1);
+    if (!t->plane) sand_normalize3(q->n2);
+    springs_state(sim, c, t);
+}
+
+#define WALK_MAX 4   /* steps of a walk-back at most */
+
+static void roll_back(const sand_sim *sim, sim_contact *c, sim_tangent *t, double lim)
+{
+    for (int it = 0; it < WALK_MAX && beyond(t->xi, lim, c->pc->p.R); it++) roll_step(sim, c, t, lim);
 }
 
 static int roll_slip(const sand_sim *sim, sim_contact *c, sim_tangent *t)
@@ -236,25 +241,57 @@ static sim_tangent tangent_of(const sand_sim *sim, const sim_contact *c, double 
     return t;
 }
 
-void sand_springs_update(const sand_sim *sim, sim_contact *c, double L, double f[3], double ti[3],
-                         double tj[3], double loss[SAND_NCHANNELS], unsigned *slipped_out)
+void sand_springs_begin(const sand_sim *sim, sim_contact *c, double L, sim_tangent *t, sim_tangent *pre)
 {
-    sand_contact *q = &c->pub;
-    sim_tangent t = tangent_of(sim, c, L);
-    springs_state(sim, c, &t);
+    *t = tangent_of(sim, c, L);
+    springs_state(sim, c, t);
     /* Rolling off is free rolling: nothing holds the pointers at the
      * material points where the contact formed, so they follow the
      * contact (the rolling limit at xi_crit = 0; zeta unchanged). Left
      * to turn with the grains they would tilt by the angle turned, and
      * the sliding spring's lever arm would shrink as r cos(angle): steady
      * sliding lost 0.7 % too little per unit path after 0.17 rad. */
-    if ((sim->state & SIM_STATE_POINTERS) && !(sim->channels & SAND_CH_ROLL)) roll_back(sim, c, &t, 0.0);
+    if ((sim->state & SIM_STATE_POINTERS) && !(sim->channels & SAND_CH_ROLL)) roll_back(sim, c, t, 0.0);
     /* The springs as the drift left them, before any slip. */
-    const sim_tangent pre = t;
-    unsigned slipped = 0;
+    *pre = *t;
+}
+
+/* The rolling slips of up to four contacts side by side (roll_slip for
+ * each, their walk-back steps interleaved): one walk-back is a chain of
+ * square roots and divisions each step waits for (a third of the
+ * paper-size cake's time late in its compression). */
+void sand_springs_roll4(const sand_sim *sim, sim_contact *const c[4], sim_tangent *const t[4], size_t m,
+                        unsigned slipped[4])
+{
+    int walk[4] = {0};
+    for (size_t l = 0; l < m; l++) {
+        const sand_pair *p = &c[l]->pc->p;
+        walk[l] = beyond(t[l]->xi, p->xi_roll, p->R);
+        slipped[l] = walk[l] ? SAND_CH_ROLL : 0;
+    }
+    for (int it = 0; it < WALK_MAX; it++) {
+        int any = 0;
+        for (size_t l = 0; l < m; l++) {
+            if (!walk[l]) continue;
+            const sand_pair *p = &c[l]->pc->p;
+            roll_step(sim, c[l], t[l], p->xi_roll);
+            walk[l] = it + 1 < WALK_MAX && beyond(t[l]->xi, p->xi_roll, p->R);
+            any |= walk[l];
+        }
+        if (!any) break;
+    }
+}
+
+void sand_springs_finish(const sand_sim *sim, sim_contact *c, sim_tangent *t, const sim_tangent *pre,
+                         unsigned taken, double f[3], double ti[3], double tj[3], double loss[SAND_NCHANNELS],
+                         unsigned *slipped_out)
+{
+    sand_contact *q = &c->pub;
+    unsigned slipped = *slipped_out & taken;
     for (int m = 0; m < sim->n_spring; m++) {
         int k = sim->on_spring[m];
-        if (sim->rows[k]->slip(sim, c, &t)) slipped |= 1u << k;
+        if (taken & 1u << k) continue;   /* taken already (sand_springs_roll4) */
+        if (sim->rows[k]->slip(sim, c, t)) slipped |= 1u << k;
     }
     if (slipped) {
         /* Each spring's loss by the integrator's own work (slip_loss), from
@@ -275,8 +312,8 @@ void sand_springs_update(const sand_sim *sim, sim_contact *c, double L, double f
             const sim_channel *ch = sim->rows[k];
             double s_old[3], s_pre[3], s_new[3];
             double kk = ch->spring(c, NULL, s_old);
-            ch->spring(c, &pre, s_pre);
-            ch->spring(c, &t, s_new);
+            ch->spring(c, pre, s_pre);
+            ch->spring(c, t, s_new);
             D[k] = slip_loss(sim, kk, s_old, s_pre, s_new);
             if (first < 0 && (slipped & 1u << k)) first = k;
         }
@@ -294,10 +331,19 @@ void sand_springs_update(const sand_sim *sim, sim_contact *c, double L, double f
      * that is off keeps none. */
     c->phi_prev = q->phi;
     static const double zero[3] = {0, 0, 0};
-    memcpy(q->xi, (sim->channels & SAND_CH_ROLL) ? t.xi : zero, sizeof q->xi);
-    memcpy(q->zeta, (sim->channels & SAND_CH_SLIDE) ? t.zeta : zero, sizeof q->zeta);
+    memcpy(q->xi, (sim->channels & SAND_CH_ROLL) ? t->xi : zero, sizeof q->xi);
+    memcpy(q->zeta, (sim->channels & SAND_CH_SLIDE) ? t->zeta : zero, sizeof q->zeta);
     for (int m = 0; m < sim->n_spring; m++)
-        sim->rows[sim->on_spring[m]]->force(c, &t, f, ti, tj);
+        sim->rows[sim->on_spring[m]]->force(c, t, f, ti, tj);
+}
+
+void sand_springs_update(const sand_sim *sim, sim_contact *c, double L, double f[3], double ti[3],
+                         double tj[3], double loss[SAND_NCHANNELS], unsigned *slipped_out)
+{
+    sim_tangent t, pre;
+    sand_springs_begin(sim, c, L, &t, &pre);
+    *slipped_out = 0;
+    sand_springs_finish(sim, c, &t, &pre, 0, f, ti, tj, loss, slipped_out);
 }
 
 /* Over the breaking drift only the old forces acted (weight w_old), over
