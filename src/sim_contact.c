@@ -646,7 +646,7 @@ static int contacts_update(sand_sim *sim)
      * the contacts made late, appended at the end, are the ones that
      * slip and cost most; halves by index left one thread waiting 22 %
      * of the time on a 20,000-grain block) ... */
-    SIM_FOR_SCHEDULE(sim, (nc + 3) / 4, b, guided, {
+    SIM_FOR_WORK(sim, nc, (nc + 3) / 4, b, guided, {
         size_t m = nc - 4 * b < 4 ? nc - 4 * b : 4;
         contacts_geometry(sim, 4 * b, m);
         contacts_eval(sim, 4 * b, m, &sim->ce[4 * b], &sim->cf[4 * b]);

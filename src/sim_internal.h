@@ -253,7 +253,8 @@ struct sand_sim {
  * call; at ~10 loops a step that was 26 % of the paper's 330-grain cake
  * under a virtualised kernel (issue 12's machine). SIM_FOR_SCHEDULE names the
  * OpenMP schedule (SIM_FOR: static); none changes a result, since each
- * iteration writes only its own grain or contact. */
+ * iteration writes only its own grain or contact. SIM_FOR_WORK decides
+ * by `work` items, for loops over blocks of them. */
 #define SIM_PARALLEL_MIN 512
 #ifdef _OPENMP
 #include <omp.h>
@@ -263,10 +264,11 @@ static inline int sim_parallel(const sand_sim *sim, size_t count)
     return sim->nthreads > 1 && count >= SIM_PARALLEL_MIN;
 }
 #define SIM_PRAGMA(x) _Pragma(#x)
-#define SIM_FOR_SCHEDULE(sim, count, i, sched, ...)                                    \
+#define SIM_FOR_SCHEDULE(sim, count, i, sched, ...) SIM_FOR_WORK(sim, count, count, i, sched, __VA_ARGS__)
+#define SIM_FOR_WORK(sim, work, count, i, sched, ...)                                 \
     do {                                                                              \
         size_t sim_for_n_ = (count);                                                  \
-        if (sim_parallel((sim), sim_for_n_)) {                                        \
+        if (sim_parallel((sim), (work))) {                                            \
             SIM_PRAGMA(omp parallel for schedule(sched) num_threads(sim_threads(sim))) \
             for (size_t i = 0; i < sim_for_n_; i++) __VA_ARGS__                       \
         } else {                                                                      \
@@ -283,6 +285,7 @@ static inline int sim_parallel(const sand_sim *sim, size_t count) { (void)sim; (
         for (size_t i = 0; i < sim_for_n_; i++) __VA_ARGS__ \
     } while (0)
 #define SIM_FOR_SCHEDULE(sim, count, i, sched, ...) SIM_FOR(sim, count, i, __VA_ARGS__)
+#define SIM_FOR_WORK(sim, work, count, i, sched, ...) SIM_FOR(sim, count, i, __VA_ARGS__)
 #endif
 
 /* The minimum image of a separation d along axis k: on a periodic axis
