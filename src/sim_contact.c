@@ -179,10 +179,10 @@ static inline double pair_geometry(const sand_sim *sim, size_t i, size_t j, int 
     return sim->g[i].r + rj - l;
 }
 
-/* Force and torques of contact c at overlap delta (normal n already in c,
- * distance L) from every channel that is on, into its record e; each
- * channel keeps in c what the next step needs. Touches c and e alone
- * (contacts are evaluated in parallel); contact_take does the rest. */
+/* The normal forces of contact c at overlap delta (normal n already in
+ * c) into its record e, its torques zeroed; each channel keeps in c what
+ * the next step needs. Touches c, e and fl alone (contacts are evaluated
+ * in parallel); contact_take does the rest. */
 static void contact_normal(const sand_sim *sim, sim_contact *c, sim_ceval *e, sim_cflag *fl, double delta)
 {
     sand_contact *q = &c->pub;
@@ -200,6 +200,7 @@ static void contact_normal(const sand_sim *sim, sim_contact *c, sim_ceval *e, si
     fl->slipped = 0;
 }
 
+/* ... and the springs' (distance L): a new contact's forces and torques. */
 static void contact_force(const sand_sim *sim, sim_contact *c, sim_ceval *e, sim_cflag *fl, double delta,
                           double L)
 {
@@ -589,9 +590,9 @@ static void contacts_geometry(const sand_sim *sim, size_t k, size_t m)
     if (sim->channels & SAND_CH_NORMAL) sand_jkr_roots(sim, sim->pre, k, m);
 }
 
-/* One thread: each contact evaluated, settled and its force applied in
- * one pass (its record on the stack), as the threads' passes do it in
- * the same order. */
+/* One thread: each block of four contacts evaluated, then settled and
+ * its forces applied in the contacts' order, in one pass (the records on
+ * the stack), as the threads' passes do it over all contacts. */
 static int contacts_update_serial(sand_sim *sim)
 {
     int rc, broke;
