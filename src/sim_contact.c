@@ -567,7 +567,7 @@ static int contact_settle(sand_sim *sim, size_t k, const sim_ceval *e, const sim
     if (fl->broken) return contact_break(sim, k, e->delta, e->n);
     sim_contact *c = &sim->c[k];
     if (fl->slipped && (rc = contact_take(sim, c, e, fl->slipped))) return rc;
-    if (sim->n_dnorm) sim->e.diss[sim->on_dnorm[0]] += fl->dloss;
+    /* the first dissipative normal channel's loss: contacts_losses */
     for (int m = 1; m < sim->n_dnorm; m++) sim->e.diss[sim->on_dnorm[m]] += e->loss[sim->on_dnorm[m]];
     if (fl->exact) {
         sim_fix f = fix_of(c, e->sign);
@@ -590,6 +590,38 @@ static void contacts_geometry(const sand_sim *sim, size_t k, size_t m)
     if (sim->channels & SAND_CH_NORMAL) sand_jkr_roots(sim, sim->pre, k, m);
 }
 
+/* The damping losses apart from the serial pass. sim->dl[k]: the loss of
+ * the contact at k when the evaluation began, 0 if it broke. */
+#define SIM_CHUNK 64
+
+static int losses_room(sand_sim *sim, size_t nc)
+{
+    size_t nq = nc / SIM_CHUNK + 1;
+    if (sand_grow((void **)&sim->dl, &sim->capdl, nc + 1, sizeof *sim->dl) ||
+        sand_grow((void **)&sim->dl_chunk, &sim->capchunk, nq, sizeof *sim->dl_chunk) ||
+        sand_grow((void **)&sim->chunk_ev, &sim->capchunk_ev, nq, sizeof *sim->chunk_ev))
+        return SAND_ENOMEM;
+    return SAND_OK;
+}
+
+/* The loss of chunk q of nc contacts, in their order. */
+static double chunk_loss(const sand_sim *sim, size_t q, size_t nc)
+{
+    size_t k1 = (q + 1) * SIM_CHUNK < nc ? (q + 1) * SIM_CHUNK : nc;
+    double sum = 0.0;
+    for (size_t k = q * SIM_CHUNK; k < k1; k++) sum += sim->dl[k];
+    return sum;
+}
+
+/* The step's damping loss: the chunks' in their order. */
+static void losses_take(sand_sim *sim, size_t nc)
+{
+    if (!sim->n_dnorm) return;
+    double sum = 0.0;
+    for (size_t q = 0; q * SIM_CHUNK < nc; q++) sum += sim->dl_chunk[q];
+    sim->e.diss[sim->on_dnorm[0]] += sum;
+}
+
 /* One thread: each block of four contacts evaluated, then settled and
  * its forces applied in the contacts' order, in one pass (the records on
  * the stack), as the threads' passes do it over all contacts. */
@@ -597,21 +629,25 @@ static int contacts_update_serial(sand_sim *sim)
 {
     int rc, broke;
     uint64_t taken = 0;
+    size_t nc0 = sim->nc;
     for (size_t b = 0; b < sim->nc;) {
         /* a block of four evaluated, then settled and applied in order */
-        size_t m = sim->nc - b < 4 ? sim->nc - b : 4;
+        size_t m = sim->nc - b < 4 ? sim->nc - b : 4, orig[4];
         sim_ceval e[4];
         sim_cflag fl[4];
         contacts_geometry(sim, b, m);
         contacts_eval(sim, b, m, e, fl);
+        for (size_t i = 0; i < m; i++) orig[i] = b + i;
         for (size_t i = 0; i < m;) {
             size_t k = b + i;
+            sim->dl[orig[i]] = fl[i].broken || !sim->n_dnorm ? 0.0 : fl[i].dloss;
             if ((rc = contact_settle(sim, k, &e[i], &fl[i], &broke))) return rc;
             if (broke) {
                 /* the last contact is now k: evaluated if it was in this
                  * block (its record moves too, the block ends before its
                  * old place), else evaluated now */
                 size_t last = sim->nc;
+                orig[i] = last;
                 if (last == k) m = i;
                 else if (last < b + m) {
                     e[i] = e[last - b];
@@ -629,6 +665,8 @@ static int contacts_update_serial(sand_sim *sim)
         }
         b += m;
     }
+    for (size_t q = 0; q * SIM_CHUNK < nc0; q++) sim->dl_chunk[q] = chunk_loss(sim, q, nc0);
+    losses_take(sim, nc0);
     evals_count(sim, taken);
     sim->npre = 0;
     size_t old = sim->nc;
@@ -647,20 +685,41 @@ static int contacts_update(sand_sim *sim)
      * the contacts made late, appended at the end, are the ones that
      * slip and cost most; halves by index left one thread waiting 22 %
      * of the time on a 20,000-grain block) ... */
-    SIM_FOR_WORK(sim, nc, (nc + 3) / 4, b, guided, {
-        size_t m = nc - 4 * b < 4 ? nc - 4 * b : 4;
-        contacts_geometry(sim, 4 * b, m);
-        contacts_eval(sim, 4 * b, m, &sim->ce[4 * b], &sim->cf[4 * b]);
+    int every = sim->n_dnorm > 1;   /* the serial pass takes the other dissipative normal channels */
+    SIM_FOR_WORK(sim, nc, (nc + SIM_CHUNK - 1) / SIM_CHUNK, q, guided, {
+        size_t k1 = (q + 1) * SIM_CHUNK < nc ? (q + 1) * SIM_CHUNK : nc;
+        unsigned char ev = (unsigned char)every;
+        for (size_t k = q * SIM_CHUNK; k < k1; k += 4) {
+            size_t m = k1 - k < 4 ? k1 - k : 4;
+            contacts_geometry(sim, k, m);
+            contacts_eval(sim, k, m, &sim->ce[k], &sim->cf[k]);
+        }
+        for (size_t k = q * SIM_CHUNK; k < k1; k++) {
+            const sim_cflag *f = &sim->cf[k];
+            sim->dl[k] = f->broken || !sim->n_dnorm ? 0.0 : f->dloss;
+            ev |= f->broken | f->exact | (f->slipped != 0);
+        }
+        sim->dl_chunk[q] = chunk_loss(sim, q, nc);
+        sim->chunk_ev[q] = ev;
     });
     /* ... then, in their order, broken or settled: the losses, events and
-     * fixes in the order of a serial loop, whatever the threads. */
+     * fixes in the order of a serial loop, whatever the threads; a chunk
+     * with none of them is passed over (its contacts not read: on two
+     * threads each line read here was the other core's). */
     uint64_t taken = 0;
     for (size_t k = 0; k < sim->nc;) {
+        if (k % SIM_CHUNK == 0 && !sim->chunk_ev[k / SIM_CHUNK]) {
+            size_t k1 = k + SIM_CHUNK < sim->nc ? k + SIM_CHUNK : sim->nc;
+            taken += k1 - k;
+            k = k1;
+            continue;
+        }
         if ((rc = contact_settle(sim, k, &sim->ce[k], &sim->cf[k], &broke))) return rc;
         if (broke) continue;   /* the last contact, evaluated, is now k */
         taken++;
         k++;
     }
+    losses_take(sim, nc);   /* after the breaks' own, as on one thread */
     evals_count(sim, taken);
     sim->npre = 0;
     if ((rc = contacts_scan(sim, 0))) return rc;
@@ -674,7 +733,7 @@ int sand_contacts_update(sand_sim *sim)
     size_t nc = sim->nc;
     if (sand_grow((void **)&sim->ce, &sim->capce, nc + 1, sizeof *sim->ce) ||
         sand_grow((void **)&sim->cf, &sim->capcf, nc + 1, sizeof *sim->cf) ||
-        sand_grow((void **)&sim->pre, &sim->cappre, nc + 1, sizeof *sim->pre))
+        sand_grow((void **)&sim->pre, &sim->cappre, nc + 1, sizeof *sim->pre) || losses_room(sim, nc))
         return SAND_ENOMEM;
     sim->virial[0] = sim->virial[1] = sim->virial[2] = 0.0;
     sim->npre = nc;

@@ -183,6 +183,14 @@ struct sand_sim {
     size_t capce;
     sim_cflag *cf;       /* [capcf >= nc] ... and what the serial pass reads of it */
     size_t capcf;
+    /* The damping loss of the step, summed apart from the serial pass
+     * (sim_contact.c): each contact's by its index when the evaluation
+     * began (0 if it broke), summed in chunks of SIM_CHUNK contacts, the
+     * chunks' sums in order; and whether a chunk has anything for the
+     * serial pass. The same sums for any thread count. Scratch. */
+    double *dl, *dl_chunk;
+    unsigned char *chunk_ev;
+    size_t capdl, capchunk, capchunk_ev;
     sim_pre *pre;        /* [npre]: each contact's geometry and root, while it is evaluated */
     size_t cappre, npre; /* npre: 0 outside the contacts' evaluation */
     unsigned char *scan; /* [n] grains with an open list entry now overlapping (scratch) */
