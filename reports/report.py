@@ -439,7 +439,7 @@ def fig_bench(path, outdir):
     LAMMPS figure, timed side by side), and sand's cost against N (the rows
     without, timed apart: a separate line, never joined to the others)."""
     rows = read(path)
-    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    fig, ax = plt.subplots(figsize=(9.0, 4.2))
     for system, mark in [("pca", "o"), ("sc", "s")]:
         for th, ls in [("1", "-"), ("2", "--")]:
             r = sorted((row for row in rows if row["system"] == system and row["threads"] == th),
@@ -461,7 +461,9 @@ def fig_bench(path, outdir):
     ax.set_xlabel("grains N")
     ax.set_ylabel("wall time per grain-step [ns]")
     ax.set_title("make bench, %s, %s cores" % (rows[0]["date"], rows[0]["nproc"]) if rows else "make bench")
-    ax.legend(fontsize=7)
+    # beside the axes: inside, it covered the 20,000-grain points
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0)
+    fig.tight_layout()
     return png(fig, outdir, "bench") + table(rows, list(rows[0].keys()) if rows else [])
 
 
