@@ -567,7 +567,7 @@ static int contact_settle(sand_sim *sim, size_t k, const sim_ceval *e, const sim
     if (fl->broken) return contact_break(sim, k, e->delta, e->n);
     sim_contact *c = &sim->c[k];
     if (fl->slipped && (rc = contact_take(sim, c, e, fl->slipped))) return rc;
-    /* the first dissipative normal channel's loss: contacts_losses */
+    /* the first dissipative normal channel's loss: losses_take */
     for (int m = 1; m < sim->n_dnorm; m++) sim->e.diss[sim->on_dnorm[m]] += e->loss[sim->on_dnorm[m]];
     if (fl->exact) {
         sim_fix f = fix_of(c, e->sign);
@@ -585,7 +585,6 @@ static void contacts_geometry(const sand_sim *sim, size_t k, size_t m)
         const sim_contact *c = &sim->c[k + l];
         sim_pre *g = &sim->pre[k + l];
         g->delta = pair_geometry(sim, c->i, c->j, c->pub.j_is_wall, g->n, &g->L);
-        g->y = 0.0;
     }
     if (sim->channels & SAND_CH_NORMAL) sand_jkr_roots(sim, sim->pre, k, m);
 }
@@ -602,6 +601,12 @@ static int losses_room(sand_sim *sim, size_t nc)
         sand_grow((void **)&sim->chunk_ev, &sim->capchunk_ev, nq, sizeof *sim->chunk_ev))
         return SAND_ENOMEM;
     return SAND_OK;
+}
+
+/* A contact's entry in sim->dl from its evaluation. */
+static inline double loss_of(const sand_sim *sim, const sim_cflag *fl)
+{
+    return fl->broken || !sim->n_dnorm ? 0.0 : fl->dloss;
 }
 
 /* The loss of chunk q of nc contacts, in their order. */
@@ -640,7 +645,7 @@ static int contacts_update_serial(sand_sim *sim)
         for (size_t i = 0; i < m; i++) orig[i] = b + i;
         for (size_t i = 0; i < m;) {
             size_t k = b + i;
-            sim->dl[orig[i]] = fl[i].broken || !sim->n_dnorm ? 0.0 : fl[i].dloss;
+            sim->dl[orig[i]] = loss_of(sim, &fl[i]);
             if ((rc = contact_settle(sim, k, &e[i], &fl[i], &broke))) return rc;
             if (broke) {
                 /* the last contact is now k: evaluated if it was in this
@@ -696,7 +701,7 @@ static int contacts_update(sand_sim *sim)
         }
         for (size_t k = q * SIM_CHUNK; k < k1; k++) {
             const sim_cflag *f = &sim->cf[k];
-            sim->dl[k] = f->broken || !sim->n_dnorm ? 0.0 : f->dloss;
+            sim->dl[k] = loss_of(sim, f);
             ev |= f->broken | f->exact | (f->slipped != 0);
         }
         sim->dl_chunk[q] = chunk_loss(sim, q, nc);

@@ -65,13 +65,14 @@ typedef struct sim_ceval {
     double sign;                 /* ... and the fix's direction */
 } sim_ceval;
 
-/* What the serial pass reads of every contact's evaluation; the record
- * (sim_ceval) it reads only for a contact that broke, slipped or took an
- * exact step. Kept apart: on two threads, each cache line the pass reads
- * of the records the other core wrote costs that core a transfer when it
- * writes the line again (~200 ns core to core on issue 12's machine),
- * and the pass reading the records took the speed-up at 20,000 grains
- * to none. */
+/* What the serial pass needs of a contact's evaluation (on two threads it
+ * reads it only in chunks with a break, slip or exact step, and the
+ * record, sim_ceval, only for such a contact); the damping loss goes to
+ * sim->dl where the contact was evaluated. Kept apart: on two threads,
+ * each cache line the pass reads of what the other core wrote costs that
+ * core a transfer when it writes the line again (~200 ns core to core on
+ * issue 12's machine); the pass reading the records took the speed-up at
+ * 20,000 grains to none. */
 typedef struct sim_cflag {
     double dloss;                /* the first dissipative normal channel's loss */
     unsigned slipped;            /* springs (bits) that slipped */
@@ -79,10 +80,10 @@ typedef struct sim_cflag {
 } sim_cflag;
 
 /* A contact's geometry at this step's evaluation, and the JKR root y of
- * PD08 eq. 15 there (0: left to the normal channel). Found for every
- * contact before any is evaluated (sand_contacts_update): the Newton
- * steps of four contacts side by side overlap their divisions, for which
- * one contact's chain of steps waits (23 % of the paper-size cake). */
+ * PD08 eq. 15 there (0: left to the normal channel). Found for each block
+ * of four contacts before the block is evaluated (sim_contact.c): the
+ * Newton steps of four contacts side by side overlap their divisions, for
+ * which one contact's chain of steps waits (23 % of the paper-size cake). */
 typedef struct sim_pre {
     double n[3], delta, L;   /* pair_geometry's unit normal, overlap, distance */
     double y;                /* sqrt(a/a0) at delta, as the normal channel finds it */

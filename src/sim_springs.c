@@ -97,12 +97,14 @@ static void roll_back(const sand_sim *sim, sim_contact *c, sim_tangent *t, doubl
     for (int it = 0; it < WALK_MAX && beyond(t->xi, lim, c->pc->p.R); it++) roll_step(sim, c, t, lim);
 }
 
+/* The rolling limit (DT97, W07): one lane of sand_springs_roll4. */
 static int roll_slip(const sand_sim *sim, sim_contact *c, sim_tangent *t)
 {
-    const sand_pair *p = &c->pc->p;
-    if (!beyond(t->xi, p->xi_roll, p->R)) return 0;
-    roll_back(sim, c, t, p->xi_roll);   /* the rolling limit (DT97, W07) */
-    return 1;
+    sim_contact *cs[4] = {c};
+    sim_tangent *ts[4] = {t};
+    unsigned slipped[4];
+    sand_springs_roll4(sim, cs, ts, 1, slipped);
+    return slipped[0] != 0;
 }
 
 static double roll_spring(const sim_contact *c, const sim_tangent *t, double s[3])
@@ -256,8 +258,8 @@ void sand_springs_begin(const sand_sim *sim, sim_contact *c, double L, sim_tange
     *pre = *t;
 }
 
-/* The rolling slips of up to four contacts side by side (roll_slip for
- * each, their walk-back steps interleaved): one walk-back is a chain of
+/* The rolling slips of up to four contacts side by side (each as
+ * roll_back to xi_roll, their walk-back steps interleaved): one walk-back is a chain of
  * square roots and divisions each step waits for (a third of the
  * paper-size cake's time late in its compression). */
 void sand_springs_roll4(const sand_sim *sim, sim_contact *const c[4], sim_tangent *const t[4], size_t m,
