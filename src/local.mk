@@ -15,7 +15,7 @@ SAND_SIM_SRC = src/sim_state.c src/sim.c src/sim_run.c src/sim_energy.c src/sim_
 	src/sim_springs.c
 noinst_HEADERS += src/sim_internal.h src/sim_channel.h
 # Observers: measurements attached to a simulation.
-SAND_OBS_SRC = src/obs_response.c src/obs_compress.c src/obs_box.c
+SAND_OBS_SRC = src/obs_response.c src/obs_compress.c src/obs_box.c src/hull2d.c src/hull2d.h
 # Scene builders.
 SAND_BUILD_SRC = src/build.c src/build_rng.c src/build_pca.c src/build_rbd.c \
 	src/build_cylinder.c src/build_internal.h

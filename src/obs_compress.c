@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "checkpoint.h"
+#include "hull2d.h"
 
 struct sand_compress {
     sand_compress_opts o;
@@ -24,7 +25,7 @@ struct sand_compress {
     double t_attach;
     sand_grains g;          /* scratch: the grains, for the filling factor */
     struct proj { double p[2]; size_t i; } *pj;   /* grain i's projected centre, */
-    int sorted;             /* sorted (cmp_pt) at the last window */
+    int sorted;             /* sorted (sand_hull2d_cmp) at the last window */
     double (*pt)[2];        /* scratch: the touching grains' centres */
     double (*h)[2];         /* scratch: their hull */
     unsigned char *touch;   /* scratch: grain touches something */
@@ -54,47 +55,12 @@ static double surface(const sand_sim *s, int a, size_t k, size_t j)
     return w->x[a] + (w->is_plane ? 0.0 : n[a] * w->r);
 }
 
-static int cmp_pt(const void *p, const void *q)
-{
-    const double *x = p, *y = q;
-    if (x[0] != y[0]) return x[0] < y[0] ? -1 : 1;
-    return (x[1] > y[1]) - (x[1] < y[1]);
-}
-
-static double cross2(const double o[2], const double a[2], const double b[2])
-{
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-}
-
-/* Convex hull of the m points sorted by cmp_pt (Andrew's monotone chain
- * into h, room for 2m): its area and perimeter. */
-static void hull(const double (*p)[2], size_t m, double (*h)[2], double *area, double *perim)
-{
-    *area = *perim = 0;
-    if (m == 0) return;
-    size_t k = 0;
-    for (size_t i = 0; i < m; i++) {
-        while (k >= 2 && cross2(h[k - 2], h[k - 1], p[i]) <= 0) k--;
-        memcpy(h[k++], p[i], sizeof *h);
-    }
-    for (size_t i = m - 1, t = k + 1; i-- > 0;) {
-        while (k >= t && cross2(h[k - 2], h[k - 1], p[i]) <= 0) k--;
-        memcpy(h[k++], p[i], sizeof *h);
-    }
-    if (k > 1) k--;   /* the last point is the first */
-    for (size_t i = 0; i < k; i++) {
-        const double *x = h[i], *y = h[(i + 1) % k];
-        *area += 0.5 * (x[0] * y[1] - y[0] * x[1]);
-        *perim += hypot(y[0] - x[0], y[1] - x[1]);
-    }
-}
-
 static int cmp_proj(const void *p, const void *q)
 {
-    return cmp_pt(((const struct proj *)p)->p, ((const struct proj *)q)->p);
+    return sand_hull2d_cmp(((const struct proj *)p)->p, ((const struct proj *)q)->p);
 }
 
-/* The grains' projected centres sorted by cmp_pt (c->pj). Between windows
+/* The grains' projected centres sorted (sand_hull2d_cmp; c->pj). Between windows
  * the grains move little: an insertion sort from the last window's order
  * does O(n) work, and gives the same points in the same order as a sort
  * from scratch (points that compare equal are equal). */
@@ -114,7 +80,7 @@ static void sort_points(sand_compress *c, const sand_sim *s, size_t n)
     for (size_t k = 1; k < n; k++) {
         struct proj q = c->pj[k];
         size_t j = k;
-        for (; j > 0 && cmp_pt(c->pj[j - 1].p, q.p) > 0; j--) c->pj[j] = c->pj[j - 1];
+        for (; j > 0 && sand_hull2d_cmp(c->pj[j - 1].p, q.p) > 0; j--) c->pj[j] = c->pj[j - 1];
         c->pj[j] = q;
     }
 }
@@ -137,7 +103,8 @@ static void cross_section(sand_compress *c, const sand_sim *s, double A[3])
     for (size_t k = 0; k < n; k++)
         if (touch[c->pj[k].i]) memcpy(c->pt[m++], c->pj[k].p, sizeof *c->pt);
     double ah, ph;
-    hull((const double (*)[2])c->pt, m, c->h, &ah, &ph);
+    m = sand_hull2d_candidates(c->pt, m);
+    sand_hull2d((const double (*)[2])c->pt, m, c->h, &ah, &ph);
     double r = c->r_grain;
     for (int k = 0; k < 3; k++) A[k] = ah + ph * (k * r) + M_PI * (k * r) * (k * r);
 }

@@ -50,6 +50,12 @@ check_PROGRAMS += tests/test-jkr-roots
 tests_test_jkr_roots_LDADD = $(TAP_LDADD)
 tests_test_jkr_roots_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-jkr-roots
+# The compression observer's hull, with the points that cannot be its
+# vertices dropped first (issue 12).
+check_PROGRAMS += tests/test-hull2d
+tests_test_hull2d_LDADD = $(TAP_LDADD)
+tests_test_hull2d_LDFLAGS = $(TAP_STATIC)
+TESTS += tests/test-hull2d
 # Periodic boundaries (issue 14).
 check_PROGRAMS += tests/test-periodic
 tests_test_periodic_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
