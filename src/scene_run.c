@@ -346,6 +346,7 @@ typedef struct scene_run {
     double ck_wall_last;    /* last checkpoint by wall clock */
     double ck_t;            /* time of the latest checkpoint; < 0: none */
     long vtp_frames;        /* ParaView frames written */
+    double pressure;        /* the last compression row's, for the progress line */
 } scene_run;
 
 static double wall_clock(void)
@@ -511,6 +512,7 @@ static int run_compress_row(void *ctx, const sand_compress_row *q)
     double v[N_COMPRESS_COLS] = {q->t, q->travel, q->height, q->force_max, q->force_mean, q->force_fixed_mean,
                                  q->pressure, q->phi, q->phi_err, (double)q->wall_contacts, q->on_curve,
                                  q->area_ratio, q->area_ratio_err};
+    r->pressure = q->pressure;
     return sand_csv_row(r->fp[RUN_COMPRESS], N_COMPRESS_COLS, v) ? run_write_error(r, RUN_COMPRESS) : SAND_OK;
 }
 
@@ -545,6 +547,7 @@ static int run_boxcomp_row(void *ctx, const sand_boxcomp_row *q)
     double v[N_BOXCOMP_COLS] = {q->t, q->length[0], q->length[1], q->length[2], q->phi, q->pressure,
                                 q->pressure_sd, q->pressure_kin, (double)q->contacts, q->coordination,
                                 (double)q->steps};
+    r->pressure = q->pressure;
     return sand_csv_row(r->fp[RUN_COMPRESS], N_BOXCOMP_COLS, v) ? run_write_error(r, RUN_COMPRESS) : SAND_OK;
 }
 
@@ -576,19 +579,25 @@ static int run_progress(const sand_sim *sim, const sand_event *ev, void *ctx)
     r->last_print = now;
     double t = sand_sim_time(sim), T = r->s->time.duration;
     double frac = t / T, el = now - r->t_wall0;
-    char eta[32], elapsed[32];
+    /* A compression that stops at a pressure ends sooner than T, by how
+     * much the pressure so far does not say: the times are upper bounds. */
+    double P_stop = (r->comp || r->boxcomp) ? r->s->output.compression_stop : 0;
+    char eta[32], elapsed[32], stop[80] = "";
+    if (P_stop > 0) snprintf(stop, sizeof stop, " at most, P = %.3g Pa (stops at %.3g)", r->pressure, P_stop);
     if (!r->estimated && frac > 0) {
         /* The estimate, once, from the first half second of steps. */
         uint64_t steps = run_step_of(sim) - r->step0;
         fmt_span(eta, sizeof eta, el * (r->steps - (double)r->step0) / (double)(steps ? steps : 1));
-        fprintf(stderr, "\r%s: about %s for the run (%.3g steps/s over the first %llu steps)\n", r->s->name, eta,
-                (double)steps / el, (unsigned long long)steps);
+        char until[80] = "";
+        if (P_stop > 0) snprintf(until, sizeof until, " at most: it stops when P reaches %.3g Pa", P_stop);
+        fprintf(stderr, "\r%s: about %s for the run%s (%.3g steps/s over the first %llu steps)\n", r->s->name, eta,
+                until, (double)steps / el, (unsigned long long)steps);
         r->estimated = 1;
     }
     fmt_span(eta, sizeof eta, frac > 0 ? el * (1 - frac) / frac : 0);
     fmt_span(elapsed, sizeof elapsed, el);
-    fprintf(stderr, "\r%s: t = %.3e s of %.3e s (%5.1f %%), %s elapsed, %s to go   ", r->s->name, t, T,
-            100 * frac, elapsed, eta);
+    fprintf(stderr, "\r%s: t = %.3e s of %.3e s (%5.1f %%), %s elapsed, %s to go%s   ", r->s->name, t, T,
+            100 * frac, elapsed, eta, stop);
     fflush(stderr);
     return 0;
 }

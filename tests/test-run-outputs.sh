@@ -12,7 +12,7 @@ NAME=outputs
 run() { "$SAND" run "$@" --quiet >/dev/null 2>"$TMP/e"; }
 # What a directory holds, hidden files too, with each file's checksum.
 state() { (cd "$1" && find . -type f | LC_ALL=C sort | xargs cksum) 2>/dev/null; }
-echo "1..17"
+echo "1..19"
 
 # --- a failed commit leaves the earlier run's files as they were --------
 O="$TMP/o"
@@ -118,5 +118,20 @@ kill -TERM $pid 2>/dev/null
 wait $pid; rc=$?
 check "SIGTERM while a 3e6-grain XYZ file is read: exit 1, stopped where it was ($(head -c 150 "$TMP/e"))" \
     sh -c "test $rc -eq 1 && grep -q 'interrupted by signal 15: cancelled while reading .*long.xyz' '$TMP/e' && test ! -e '$TMP/long-out'"
+
+# The progress line, on a terminal only (script(1) gives the run one): the
+# estimate once, then the line; a compression that stops at a pressure
+# says its times are upper bounds and shows the pressure.
+if command -v script >/dev/null 2>&1; then
+    script -q -c "'$SAND' run cake-compress --set time.duration=4e-6 --out '$TMP/prog'" "$TMP/tty" >/dev/null 2>&1
+    tr '\r' '\n' <"$TMP/tty" >"$TMP/lines"
+    check "on a terminal: the steps, the estimate and the progress line ($(grep -m1 'about' "$TMP/lines" | cut -c1-120))" \
+        sh -c "grep -q '^cake-compress: [0-9]* steps of dt = [0-9.e+-]* s to t = 4e-06 s, [0-9]* grains' '$TMP/lines' && grep -q '^cake-compress: about .* for the run' '$TMP/lines' && grep -q '^cake-compress: t = .* elapsed, .* to go' '$TMP/lines'"
+    check "a compression with a stop pressure: 'at most', and P against the stop ($(grep -m1 'to go' "$TMP/lines" | cut -c1-140))" \
+        sh -c "grep -q 'for the run at most: it stops when P reaches 1e+05 Pa' '$TMP/lines' && grep -q 'to go at most, P = [0-9.e+]* Pa (stops at 1e+05)' '$TMP/lines'"
+else
+    ok "# SKIP no script(1): the progress line needs a terminal"
+    ok "# SKIP no script(1)"
+fi
 
 test "$failed" -eq 0
