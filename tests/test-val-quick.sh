@@ -5,7 +5,7 @@ dir=$(mktemp -d) || exit 1
 trap 'rm -rf "$dir"' EXIT
 v="${top_builddir:-.}/validation/sand-validate"
 n=$("$v" --quick --list | wc -l)
-echo "1..$((n + 5))"
+echo "1..$((n + 8))"
 "$v" --quick --out "$dir" | tee "$dir/tap" | sed -n '2,$p'
 head -1 "$dir/validation.csv" | grep -q '^id,quantity,unit,analytic,analytic_formula,reference,simulated,paper,tolerance,tolerance_source' \
   && echo "ok $((n + 1)) - validation.csv has its header" || echo "not ok $((n + 1)) - validation.csv header"
@@ -29,3 +29,20 @@ SAND_DATADIR="$dir/nodata" "$v" --only vcrit-damping-asperity --out "$dir/res2" 
 grep -q '^not ok 1 - vcrit-damping-asperity' "$dir/tap2" && grep -q 'asperity calibration failed' "$dir/tap2" \
   && echo "ok $((n + 5)) - no measurements: vcrit-damping-asperity fails, naming the calibration" \
   || echo "not ok $((n + 5)) - no measurements: vcrit-damping-asperity did not fail as it should"
+# --measure: a finished compression run's measurements, read, never made.
+"$sand" run cake-compress-plane --set time.duration=3e-6 --quiet --out "$dir/cake" >/dev/null 2>&1
+"$v" --measure "$dir/cake" > "$dir/m" 2>&1; rc=$?
+phi0=$(sed -n 's/^phi0_cut_centres //p' "$dir/m")
+test $rc -eq 0 && grep -q '^grains [0-9][0-9]*$' "$dir/m" && grep -q '^phi_1000_Pa ' "$dir/m" &&
+  awk -v x="$phi0" 'BEGIN { exit !(x > 0.146 - 0.0172 && x < 0.146 + 0.0172) }' \
+  && echo "ok $((n + 6)) - --measure reads a finished cake run: its cut phi0 by centres $phi0 (PD08 0.146, 2 seed sd 0.0172)" \
+  || echo "not ok $((n + 6)) - --measure on a finished cake run: exit $rc, $(head -c 300 "$dir/m")"
+mkdir "$dir/empty"
+"$v" --measure "$dir/empty" > /dev/null 2> "$dir/e"; rc=$?
+test $rc -eq 2 && grep -q "measure $dir/empty: " "$dir/e" && test ! -e "$dir/empty/compression.csv" \
+  && echo "ok $((n + 7)) - --measure on a directory without a run: exit 2, nothing run there" \
+  || echo "not ok $((n + 7)) - --measure on an empty directory: exit $rc, $(head -c 300 "$dir/e")"
+"$v" --measure "$dir/run" > /dev/null 2> "$dir/e"; rc=$?
+test $rc -eq 2 && grep -q 'no compression between walls' "$dir/e" \
+  && echo "ok $((n + 8)) - --measure on a run without a compression (chain50): exit 2, says so" \
+  || echo "not ok $((n + 8)) - --measure on chain50's run: exit $rc, $(head -c 300 "$dir/e")"

@@ -8,6 +8,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include "val.h"
+#include "val_compress.h"
 
 /* The long studies (--studies): not part of the validation. */
 static const val_case *const study_groups[] = {val_studies_compress, val_studies_sound, val_studies_box};
@@ -33,6 +34,7 @@ static void usage(FILE *f)
 {
     fprintf(f,
         "Usage: sand-validate [--quick | --studies] [--out DIR] [--only TEXT] [--list]\n"
+        "   or: sand-validate --measure DIR\n"
         "\n"
         "Run the validation cases of sand against closed forms, the CVODE reference\n"
         "solver and the paper (Paszun & Dominik 2008); print TAP, write\n"
@@ -47,6 +49,10 @@ static void usage(FILE *f)
         "  --out DIR    results directory (default: results; created if missing)\n"
         "  --only TEXT  run only the cases whose id contains TEXT\n"
         "  --list       list the case ids and exit\n"
+        "  --measure DIR  the compression measurements of the finished run in DIR\n"
+        "               (sand run of a scene with the compression observer), as the\n"
+        "               cases and studies take them: phi at 0.3, 1, 3, 10 kPa, the\n"
+        "               onset, the maximum, A/A0, the force balance, the energy\n"
         "  --help       this text\n"
         "  --version    the version\n"
         "\n"
@@ -78,6 +84,46 @@ static void show(FILE *f, const char *label, double x)
     if (isfinite(x)) fprintf(f, " %s %.6g", label, x);
 }
 
+/* --measure DIR: a finished compression run's measurements (val_compress),
+ * e.g. of a cake larger than the studies run. The run is read, never
+ * made: a directory without a finished run of its scene.cfg is refused. */
+static int measure_main(const char *dir)
+{
+    char path[1100];
+    snprintf(path, sizeof path, "%s/scene.cfg", dir);
+    sand_scene sc;
+    if (sand_scene_open(&sc, path, NULL, 0)) {
+        fprintf(stderr, "sand-validate: --measure %s: %s\n", dir, sand_errmsg());
+        return 2;
+    }
+    if (!sand_scene_done(&sc, dir)) {
+        fprintf(stderr, "sand-validate: --measure %s: no finished run of %s there (its manifest does not match "
+                "the scene, or the run did not end)\n", dir, path);
+        return 2;
+    }
+    if (!(sc.observers & SAND_OBS_COMPRESSION) || sc.n_walls < 2) {
+        fprintf(stderr, "sand-validate: --measure %s: the scene has no compression between walls (observer "
+                "\"compression\", two walls)\n", dir);
+        return 2;
+    }
+    val_scene vs;
+    val_scene_init(&vs, path);
+    val_compress m;
+    if (val_compress_run(&vs, dir, 1, &m)) {
+        fprintf(stderr, "sand-validate: --measure %s: %s\n", dir, m.msg);
+        return 1;
+    }
+    printf("# %s: the compression as the validation measures it (medians of 100-window blocks in 0.1-dex "
+           "bins of P; errors: the inner cylinder one grain radius narrower)\n", dir);
+    printf("grains %zu\nphi0_cut_centres %.4f\nphi0_cut_exact %.4f\nphi_start %.4f\nonset_Pa %.4g\n", m.grains,
+           m.phi0_centre, m.phi0_exact, m.phi_start, m.onset);
+    for (int k = 0; k < VAL_COMPRESS_NP; k++)
+        printf("phi_%g_Pa %.4f +- %.4f (%zu blocks)\n", val_compress_p[k], m.phi[k], m.err[k], m.n[k]);
+    printf("phi_max %.4f at %.4g Pa\narea_ratio_10kPa %.3f +- %.3f\nforce_balance %.4f (%zu windows)\n"
+           "energy_rel %.3g\n", m.phi_max, m.p_max, m.area, m.area_err, m.balance, m.balance_n, m.energy);
+    return 0;
+}
+
 static int validate_main(int argc, char **argv)
 {
     const char *outdir = "results", *only = NULL;
@@ -91,6 +137,11 @@ static int validate_main(int argc, char **argv)
         else if (strcmp(a, "--list") == 0) list = 1;
         else if (strcmp(a, "--out") == 0 && i + 1 < argc) outdir = argv[++i];
         else if (strcmp(a, "--only") == 0 && i + 1 < argc) only = argv[++i];
+        else if (strcmp(a, "--measure") == 0) {
+            if (argc == 3 && i == 1) return measure_main(argv[2]);
+            fprintf(stderr, "sand-validate: --measure DIR takes one directory and no other option (see --help)\n");
+            return 2;
+        }
         else {
             fprintf(stderr, "sand-validate: unknown option or missing value '%s' (see --help)\n", a);
             return 2;
