@@ -23,7 +23,7 @@ struct sand_compress {
     double f_max, f_sum, f_fixed_sum;
     int on_curve, stop;
     double t_attach;
-    sand_grains g;          /* scratch: the grains, for the filling factor */
+    sand_grains g;          /* the grains by index: positions of this window, radii */
     struct proj { double p[2]; size_t i; } *pj;   /* grain i's projected centre, */
     int sorted;             /* sorted (sand_hull2d_cmp) at the last window */
     double (*pt)[2];        /* scratch: the touching grains' centres */
@@ -64,11 +64,11 @@ static int cmp_proj(const void *p, const void *q)
  * the grains move little: an insertion sort from the last window's order
  * does O(n) work, and gives the same points in the same order as a sort
  * from scratch (points that compare equal are equal). */
-static void sort_points(sand_compress *c, const sand_sim *s, size_t n)
+static void sort_points(sand_compress *c, size_t n)
 {
     for (size_t k = 0; k < n; k++) {
         if (!c->sorted) c->pj[k].i = k;
-        const double *x = sand_sim_grain(s, c->pj[k].i)->x;
+        const double *x = c->g.x[c->pj[k].i];
         c->pj[k].p[0] = x[c->u];
         c->pj[k].p[1] = x[c->v];
     }
@@ -85,41 +85,38 @@ static void sort_points(sand_compress *c, const sand_sim *s, size_t n)
     }
 }
 
-/* The cake's cross-section: the convex hull of the projected centres of
- * the grains that touch something (a grain flung off the cake is not the
- * cake), grown by `off`: A(off) = A_hull + P_hull off + pi off^2
- * (the area of the hull's Minkowski sum with a disc). */
-static void cross_section(sand_compress *c, const sand_sim *s, double A[3])
+/* The grains' positions now (c->g) and which of them touch something
+ * (c->touch), in one pass over each: the count of the moving wall's
+ * contacts. */
+static size_t grains_take(sand_compress *c, const sand_sim *s)
 {
-    size_t n = sand_sim_grain_count(s), nc = sand_sim_contact_count(s), m = 0;
-    unsigned char *touch = c->touch;
-    memset(touch, 0, n);
+    size_t nc = sand_sim_contact_count(s), on_wall = 0;
+    sand_sim_grain_positions(s, c->g.x);
+    memset(c->touch, 0, c->g.n);
     for (size_t k = 0; k < nc; k++) {
         const sand_contact *q = sand_sim_contact(s, k);
-        touch[q->i] = 1;
-        if (!q->j_is_wall) touch[q->j] = 1;
+        c->touch[q->i] = 1;
+        if (!q->j_is_wall) c->touch[q->j] = 1;
+        else on_wall += q->j == c->o.moving;
     }
-    sort_points(c, s, n);
+    return on_wall;
+}
+
+/* The cake's cross-section (grains_take first): the convex hull of the
+ * projected centres of the grains that touch something (a grain flung
+ * off the cake is not the cake), grown by `off`: A(off) = A_hull + P_hull
+ * off + pi off^2 (the area of the hull's Minkowski sum with a disc). */
+static void cross_section(sand_compress *c, double A[3])
+{
+    size_t n = c->g.n, m = 0;
+    sort_points(c, n);
     for (size_t k = 0; k < n; k++)
-        if (touch[c->pj[k].i]) memcpy(c->pt[m++], c->pj[k].p, sizeof *c->pt);
+        if (c->touch[c->pj[k].i]) memcpy(c->pt[m++], c->pj[k].p, sizeof *c->pt);
     double ah, ph;
     m = sand_hull2d_candidates(c->pt, m);
     sand_hull2d((const double (*)[2])c->pt, m, c->h, &ah, &ph);
     double r = c->r_grain;
     for (int k = 0; k < 3; k++) A[k] = ah + ph * (k * r) + M_PI * (k * r) * (k * r);
-}
-
-/* The grains now, for the filling factors (c->g). */
-static int grains_take(sand_compress *c, const sand_sim *s)
-{
-    c->g.n = 0;
-    size_t n = sand_sim_grain_count(s);
-    for (size_t i = 0; i < n; i++) {
-        const sand_grain *q = sand_sim_grain(s, i);
-        int rc = sand_grains_add(&c->g, q->x, q->r);
-        if (rc) return rc;
-    }
-    return SAND_OK;
 }
 
 /* The filling factor in the inner cylinder of radius R between the
@@ -150,24 +147,20 @@ static int window_end(sand_compress *c, const sand_sim *s)
     row.force_mean = c->f_sum / (double)c->steps;
     row.force_fixed_mean = c->f_fixed_sum / (double)c->steps;
     row.pressure = 0.1 * c->f_max / c->area0;   /* dyn/cm^2 -> Pa */
-    size_t nc = sand_sim_contact_count(s);
-    for (size_t k = 0; k < nc; k++) {
-        const sand_contact *q = sand_sim_contact(s, k);
-        row.wall_contacts += q->j_is_wall && q->j == o->moving;
-    }
+    row.wall_contacts = grains_take(c, s);
     if (row.wall_contacts >= o->start_contacts) c->on_curve = 1;
     row.on_curve = c->on_curve;
     int rc;
     double phi_in = NAN;
     if (row.height > 0) {
-        if ((rc = grains_take(c, s)) || (rc = inner_phi(c, lo, hi, o->inner_radius, &row.phi)) ||
+        if ((rc = inner_phi(c, lo, hi, o->inner_radius, &row.phi)) ||
             (rc = inner_phi(c, lo, hi, o->inner_radius - c->r_grain, &phi_in)))
             return rc;
     } else
         row.phi = NAN;
     row.phi_err = fabs(row.phi - phi_in);
     double A[3];
-    cross_section(c, s, A);
+    cross_section(c, A);
     /* A/A0 with the grains' outline (offset r); its uncertainty the
      * spread of the same ratio between the bare hull and offset 2r. */
     row.area_ratio = A[1] / c->hull0[1];
@@ -225,6 +218,13 @@ int sand_compress_attach(sand_sim *sim, const sand_compress_opts *o, sand_compre
     facing(sim, c->a, o->moving, o->fixed, c->n_push);
     c->x_moving0 = sand_sim_wall(sim, o->moving)->x[c->a];
     sand_grains_init(&c->g);
+    for (size_t i = 0; i < n; i++) {
+        const sand_grain *q = sand_sim_grain(sim, i);
+        if (sand_grains_add(&c->g, q->x, q->r)) {
+            sand_compress_free(c);
+            return sand_error(SAND_ENOMEM, "out of memory (compression, %zu grains)", n);
+        }
+    }
     c->pj = malloc(n * sizeof *c->pj);
     c->pt = malloc(n * sizeof *c->pt);
     c->h = malloc(2 * n * sizeof *c->h);
@@ -239,7 +239,8 @@ int sand_compress_attach(sand_sim *sim, const sand_compress_opts *o, sand_compre
         c->centre[0] += x[c->u] / (double)n;
         c->centre[1] += x[c->v] / (double)n;
     }
-    cross_section(c, sim, c->hull0);
+    grains_take(c, sim);
+    cross_section(c, c->hull0);
     int rc = SAND_OK;
     if (!(c->hull0[0] > 0))
         rc = sand_error(SAND_EINVAL, "compression: the cake has no cross-section (its grains touch nothing, or lie "

@@ -610,6 +610,11 @@ sand_integrator sand_sim_integrator(const sand_sim *sim);
 const sand_material *sand_sim_material(const sand_sim *sim);
 size_t sand_sim_grain_count(const sand_sim *sim);
 const sand_grain *sand_sim_grain(const sand_sim *sim, size_t i);
+/* Every grain's position by its index, x[i] = sand_sim_grain(sim, i)->x,
+ * read in one pass as the grains lie in memory: the way to read them all
+ * (the neighbour search sorts them in space, so a loop of sand_sim_grain
+ * over the indices jumps through memory: a cache miss a grain). */
+void sand_sim_grain_positions(const sand_sim *sim, double (*x)[3]);
 /* Set a grain's velocity / angular velocity / position (e.g. between
  * runs; positions only before the first step). */
 int sand_sim_set_grain_velocity(sand_sim *sim, size_t i, const double v[3], const double w[3]);

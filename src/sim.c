@@ -405,6 +405,10 @@ sand_integrator sand_sim_integrator(const sand_sim *s) { return s->integ; }
 const sand_material *sand_sim_material(const sand_sim *s) { return &s->mat; }
 size_t sand_sim_grain_count(const sand_sim *s) { return s->n; }
 const sand_grain *sand_sim_grain(const sand_sim *s, size_t i) { return i < s->n ? &s->g[s->slot[i]] : NULL; }
+void sand_sim_grain_positions(const sand_sim *s, double (*x)[3])
+{
+    for (size_t k = 0; k < s->n; k++) memcpy(x[s->id[k]], s->g[k].x, sizeof *x);
+}
 size_t sand_sim_wall_count(const sand_sim *s) { return s->nw; }
 const sand_wall *sand_sim_wall(const sand_sim *s, size_t k) { return k < s->nw ? &s->w[k] : NULL; }
 size_t sand_sim_contact_count(const sand_sim *s) { return s->nc; }

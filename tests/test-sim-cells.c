@@ -10,6 +10,8 @@
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 #include "sand.h"
 #include "sim_internal.h"
 #include "tap.h"
@@ -120,6 +122,25 @@ int main(void)
         tap_ok(s->cell_tests <= 64 * (uint64_t)n && s->ncell <= 4 * n + 64,
                "... the search tests %.1f pairs per grain (a direct search: %.0f) in %zu buckets for %zu grains",
                (double)s->cell_tests / (double)n, 0.5 * (double)(n - 1), s->ncell, n);
+        if (!box) {
+            /* The positions by index in one pass: each grain where it was
+             * added, though the search has sorted them in memory. */
+            double (*x)[3] = malloc(n * sizeof *x);
+            if (!x) tap_bail("out of memory");
+            sand_sim_grain_positions(s, x);
+            size_t moved = 0, wrong = 0;
+            for (size_t q = 0; q < n; q++) moved += s->id[q] != q;
+            for (int i = 0; i < 12; i++)
+                for (int j = 0; j < 12; j++)
+                    for (int k = 0; k < 12; k++) {
+                        const double *y = x[(i * 12 + j) * 12 + k];
+                        wrong += y[0] != d * i || y[1] != d * j || y[2] != d * k;
+                    }
+            for (size_t q = 0; q < n; q++) wrong += memcmp(x[q], sand_sim_grain(s, q)->x, sizeof *x) != 0;
+            tap_ok(moved > n / 2 && wrong == 0, "sand_sim_grain_positions: every grain by its index (%zu wrong), "
+                   "%zu of %zu grains sorted away from their index", wrong, moved, n);
+            free(x);
+        }
         sand_sim_free(s);
     }
     return tap_done();
