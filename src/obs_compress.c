@@ -220,9 +220,10 @@ int sand_compress_attach(sand_sim *sim, const sand_compress_opts *o, sand_compre
     sand_grains_init(&c->g);
     for (size_t i = 0; i < n; i++) {
         const sand_grain *q = sand_sim_grain(sim, i);
-        if (sand_grains_add(&c->g, q->x, q->r)) {
+        int rc = sand_grains_add(&c->g, q->x, q->r);
+        if (rc) {
             sand_compress_free(c);
-            return sand_error(SAND_ENOMEM, "out of memory (compression, %zu grains)", n);
+            return rc;
         }
     }
     c->pj = malloc(n * sizeof *c->pj);
@@ -235,7 +236,7 @@ int sand_compress_attach(sand_sim *sim, const sand_compress_opts *o, sand_compre
     }
     /* The inner cylinder on the grains' centroid across the axis. */
     for (size_t i = 0; i < n; i++) {
-        const double *x = sand_sim_grain(sim, i)->x;
+        const double *x = c->g.x[i];
         c->centre[0] += x[c->u] / (double)n;
         c->centre[1] += x[c->v] / (double)n;
     }
