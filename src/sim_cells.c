@@ -215,6 +215,7 @@ static void periodic_wrap(sand_sim *sim)
 
 int sand_cells_build(sand_sim *sim)
 {
+    sand_contacts_turn(sim);   /* the drift's, by the grains' present order */
     size_t n = sim->n;
     int rc;
     sim->counts.neighbor_builds++;

@@ -29,6 +29,19 @@ enum {
     SIM_STATE_TWIST = 1u << 1     /* phi integrates the relative spin about n */
 };
 
+/* Whether a spring's displacement s is beyond its limit lim (R: the
+ * pair's reduced radius). A test of |s| <= lim alone failed on round-off
+ * after a walk-back to the limit and ran its cap of four steps in 2/3 of
+ * the slips (21 % of the paper-size cake's run): within SLIP_TOL R of the
+ * limit counts as at it, 3e-12 of silica's xi_crit (8 A, R = 0.3 um); the
+ * walk-back's second step lands there. */
+#define SLIP_TOL 1e-14
+static inline int sand_slip_beyond(const double s[3], double lim, double R)
+{
+    double l = lim + SLIP_TOL * R;
+    return s[0] * s[0] + s[1] * s[1] + s[2] * s[2] > l * l;
+}
+
 /* The tangential state of one contact at one evaluation (sim_springs.c). */
 typedef struct sim_tangent {
     double ri, rj, L;    /* radii, distance of the centres */

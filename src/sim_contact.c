@@ -485,6 +485,7 @@ static int eval_begin(const sand_sim *sim, sim_contact *c, const sim_pre *g, sim
     sand_contact *q = &c->pub;
     s->delta = g->delta;
     s->L = g->L;
+    fl->fused = 0;
     fl->broken = s->delta < -c->pc->p.delta_c;
     if (fl->broken) {
         e->delta = s->delta;
@@ -524,6 +525,126 @@ static void eval_end(const sand_sim *sim, sim_contact *c, sim_ceval *e, sim_cfla
     }
 }
 
+/* Whether the fused evaluation may take the scene's contacts: every
+ * channel on but perhaps the asperity's, and not switched off. */
+static inline int fused_on(const sand_sim *sim)
+{
+    return sim->fused && (sim->channels | SAND_CH_ASPERITY) == SAND_CH_ALL;
+}
+
+/* The fused evaluation's last part, where no spring slipped: the springs'
+ * state t kept, their forces (roll_force, slide_force, twist_force), and
+ * the damping's loss over the drift from delta_prev (eval_end). */
+static inline void fused_finish(const sand_sim *sim, sim_contact *c, const sim_tangent *t, double delta_prev,
+                                double fd_prev, sim_ceval *e, sim_cflag *fl)
+{
+    const sand_pair *p = &c->pc->p;
+    sand_contact *q = &c->pub;
+    const double *n = q->n, *n1 = q->n1, *n2 = q->n2;
+    double *f = e->f, *ti = e->ti, *tj = e->tj, tmp[3];
+    c->phi_prev = q->phi;
+    memcpy(q->xi, t->xi, sizeof q->xi);
+    memcpy(q->zeta, t->zeta, sizeof q->zeta);
+    double sr = p->k_roll * p->R * p->R;
+    sand_cross3(n1, n2, tmp);
+    for (int k = 0; k < 3; k++) {
+        ti[k] -= sr * tmp[k];
+        tj[k] += sr * tmp[k];
+    }
+    double ss = p->k_slide * t->dn / t->L, si = p->k_slide * t->ri, sj = p->k_slide * t->rj;
+    for (int k = 0; k < 3; k++) f[k] += ss * t->zeta[k];
+    sand_cross3(n1, t->zeta, tmp);
+    for (int k = 0; k < 3; k++) ti[k] -= si * tmp[k];
+    sand_cross3(n2, t->zeta, tmp);
+    for (int k = 0; k < 3; k++) tj[k] += sj * tmp[k];
+    double st = p->k_twist * q->phi;
+    for (int k = 0; k < 3; k++) {
+        ti[k] -= st * n[k];
+        tj[k] += st * n[k];
+    }
+    c->delta_prev = q->delta;
+    e->loss[SAND_CHANNEL_DAMPING] = sim_work_against(sim, fd_prev, c->fn[SAND_CHANNEL_DAMPING], q->delta - delta_prev);
+    fl->dloss = e->loss[SAND_CHANNEL_DAMPING];
+    fl->exact = 0;
+}
+
+/* The common case in one piece (issue 12): an existing contact of two
+ * grains with every channel on but the asperity's (which acts at touch
+ * only), at a step the rows take no differently: no break, no exact step,
+ * its root found (sand_jkr_roots). The rows' calls through the table,
+ * their copies of the state and their loops over the channels were most
+ * of the kernel's instructions (bench/PROFILE.md). The same operations as
+ * the rows' (eval_begin, normal_force, damping_force, sand_springs_begin,
+ * roll_force, slide_force, twist_force), in their order, so the results
+ * are the rows' to the bit (tests/test-fused.c).
+ *
+ * 0 (nothing written): the rows are to take the contact; 1: evaluated;
+ * 2: a spring is beyond its limit, the normal forces are in e and the
+ * springs' state as the drift left it in s (t and pre), for the rows'
+ * slips, losses and forces. */
+static inline int eval_fused(const sand_sim *sim, sim_contact *c, const sim_pre *g, sim_ceval *e, sim_cflag *fl,
+                             eval_state *s)
+{
+    const sim_pairc *pc = c->pc;
+    const sand_pair *p = &pc->p;
+    sand_contact *q = &c->pub;
+    double delta = g->delta, delta_prev = c->delta_prev, y = g->y;
+    if (q->j_is_wall || !(y > 0) || delta < -p->delta_c) return 0;
+    if (sim->rule->exact_steps && fmin(delta, delta_prev) < fabs(delta - delta_prev)) return 0;
+    const sand_grain *gi = &sim->g[c->i], *gj = &sim->g[c->j];
+    const double *n = g->n;
+
+    /* the normal channels: JKR (PD08 eq. 13), damping (PD08 eq. 11) */
+    memcpy(q->n, n, sizeof q->n);
+    q->delta = delta;
+    c->y = y;
+    double y3 = y * y * y;
+    q->a = p->a0 * y * y;
+    q->F_n = 4.0 * p->Fc * y3 * (y3 - 1.0);
+    double u = (gj->v[0] - gi->v[0]) * n[0] + (gj->v[1] - gi->v[1]) * n[1] + (gj->v[2] - gi->v[2]) * n[2];
+    double fd_prev = c->fn[SAND_CHANNEL_DAMPING];
+    c->fn[SAND_CHANNEL_NORMAL] = q->F_n;
+    c->fn[SAND_CHANNEL_DAMPING] = -pc->c_damp * u;
+    double Fn = 0.0;
+    Fn += q->F_n;
+    Fn += c->fn[SAND_CHANNEL_DAMPING];
+    for (int k = 0; k < 3; k++) {
+        e->f[k] = Fn * n[k];
+        e->ti[k] = e->tj[k] = 0.0;
+    }
+    fl->broken = 0;
+    fl->slipped = 0;
+    fl->fused = 1;
+
+    /* the springs' state (springs_state, W07) */
+    sim_tangent t;
+    const double *n1 = q->n1, *n2 = q->n2;
+    double d[3];
+    t.ri = gi->r;
+    t.rj = gj->r;
+    t.L = g->L;
+    t.plane = NULL;
+    for (int k = 0; k < 3; k++) {
+        t.xi[k] = p->R * (n1[k] + n2[k]);
+        d[k] = t.ri * n1[k] - t.rj * n2[k];
+    }
+    t.dn = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
+    for (int k = 0; k < 3; k++) t.zeta[k] = d[k] - t.dn * n[k];
+    t.phi = q->phi;
+    if (sand_slip_beyond(t.xi, p->xi_roll, p->R) || sand_slip_beyond(t.zeta, p->xi_slide, p->R) ||
+        fabs(q->phi) > p->phi_twist) {
+        s->delta = delta;
+        s->L = g->L;
+        s->delta_prev = delta_prev;
+        s->fn_prev[SAND_CHANNEL_DAMPING] = fd_prev;
+        s->exact = 0;
+        s->t = s->pre = t;
+        return 2;
+    }
+    fused_finish(sim, c, &t, delta_prev, fd_prev, e, fl);
+    return 1;
+}
+
 /* Existing contacts k .. k + m - 1 (m <= 4, their geometry in sim->pre)
  * evaluated into e[0 .. m), fl[0 .. m), each touching only itself and its
  * record; their rolling slips side by side (sand_springs_roll4). */
@@ -533,23 +654,30 @@ static void contacts_eval(const sand_sim *sim, size_t k, size_t m, sim_ceval *e,
     sim_contact *cs[4] = {0};
     sim_tangent *ts[4] = {0};
     size_t live[4], n = 0;
-    for (size_t l = 0; l < m; l++)
-        if (eval_begin(sim, &sim->c[k + l], &sim->pre[k + l], &e[l], &fl[l], &s[l])) live[n++] = l;
+    int fused = fused_on(sim), kind[4];   /* kind: eval_fused's, or 0: the rows' */
+    for (size_t l = 0; l < m; l++) {
+        kind[l] = fused ? eval_fused(sim, &sim->c[k + l], &sim->pre[k + l], &e[l], &fl[l], &s[l]) : 0;
+        if (kind[l] == 1) continue;
+        if (kind[l] || eval_begin(sim, &sim->c[k + l], &sim->pre[k + l], &e[l], &fl[l], &s[l])) live[n++] = l;
+    }
+    if (!n) return;
     if (sim->n_spring) {
         unsigned taken = 0, rolled[4];
+        size_t ns = 0, sl[4] = {0};   /* the lanes whose springs the rows take */
         for (size_t i = 0; i < n; i++) {
             size_t l = live[i];
-            cs[i] = &sim->c[k + l];
-            ts[i] = &s[l].t;
-            sand_springs_begin(sim, cs[i], s[l].L, &s[l].t, &s[l].pre);
+            cs[ns] = &sim->c[k + l];
+            ts[ns] = &s[l].t;
+            if (!kind[l]) sand_springs_begin(sim, cs[ns], s[l].L, &s[l].t, &s[l].pre);
+            sl[ns++] = l;
         }
         if (sim->channels & SAND_CH_ROLL) {   /* the first spring: its slips taken first */
-            sand_springs_roll4(sim, cs, ts, n, rolled);
+            sand_springs_roll4(sim, cs, ts, ns, rolled);
             taken = SAND_CH_ROLL;
-            for (size_t i = 0; i < n; i++) fl[live[i]].slipped = rolled[i];
+            for (size_t i = 0; i < ns; i++) fl[sl[i]].slipped = rolled[i];
         }
-        for (size_t i = 0; i < n; i++) {
-            size_t l = live[i];
+        for (size_t i = 0; i < ns; i++) {
+            size_t l = sl[i];
             sand_springs_finish(sim, cs[i], &s[l].t, &s[l].pre, taken, e[l].f, e[l].ti, e[l].tj, e[l].loss,
                                 &fl[l].slipped);
         }
@@ -577,10 +705,44 @@ static int contact_settle(sand_sim *sim, size_t k, const sim_ceval *e, const sim
     return SAND_OK;
 }
 
+/* The drift's turn of contacts k .. k + m - 1 (sand_contacts_turn):
+ * their pointers turned by their grains' matrices (W07; walls do not
+ * turn), and their twisting angles by the relative spin about the normal
+ * of their last evaluation. */
+static void contacts_turn(const sand_sim *sim, size_t k, size_t m)
+{
+    const double (*A)[9] = (sim->state & SIM_STATE_POINTERS) ? (const double (*)[9])sim->rot : NULL;
+    int twist = (sim->state & SIM_STATE_TWIST) != 0;
+    static const double zero[3] = {0, 0, 0};
+    for (size_t l = k; l < k + m; l++) {
+        sim_contact *c = &sim->c[l];
+        sand_contact *q = &c->pub;
+        if (A) {
+            sand_rotate_by(q->n1, A[c->i]);
+            if (!q->j_is_wall) sand_rotate_by(q->n2, A[c->j]);
+        }
+        if (twist) {
+            const double *wi = sim->g[c->i].w;
+            const double *wj = q->j_is_wall ? zero : sim->g[c->j].w;
+            q->phi += sim->dt * ((wi[0] - wj[0]) * q->n[0] + (wi[1] - wj[1]) * q->n[1] +
+                                 (wi[2] - wj[2]) * q->n[2]);
+        }
+    }
+}
+
+void sand_contacts_turn(sand_sim *sim)
+{
+    if (!sim->turn_pending) return;
+    size_t nc = sim->nc;
+    SIM_FOR(sim, nc, k, { contacts_turn(sim, k, 1); });
+    sim->turn_pending = 0;
+}
+
 /* The geometry now of contacts k .. k + m - 1 (m <= 4), and their JKR
  * roots (sim->pre), found side by side. */
 static void contacts_geometry(const sand_sim *sim, size_t k, size_t m)
 {
+    if (sim->turn_pending) contacts_turn(sim, k, m);
     for (size_t l = 0; l < m; l++) {
         const sim_contact *c = &sim->c[k + l];
         sim_pre *g = &sim->pre[k + l];
@@ -665,6 +827,7 @@ static int contacts_update_serial(sand_sim *sim)
                 continue;
             }
             apply(sim, &sim->c[k], &e[i]);
+            sim->fused_evals += fl[i].fused;
             taken++;
             i++;
         }
@@ -674,6 +837,7 @@ static int contacts_update_serial(sand_sim *sim)
     losses_take(sim, nc0);
     evals_count(sim, taken);
     sim->npre = 0;
+    sim->turn_pending = 0;   /* every contact turned; the new ones formed after the drift */
     size_t old = sim->nc;
     if ((rc = contacts_scan(sim, 0))) return rc;
     for (size_t k = old; k < sim->nc; k++) apply(sim, &sim->c[k], &sim->ce[k]);   /* the new contacts */
@@ -727,6 +891,7 @@ static int contacts_update(sand_sim *sim)
     losses_take(sim, nc);   /* after the breaks' own, as on one thread */
     evals_count(sim, taken);
     sim->npre = 0;
+    sim->turn_pending = 0;   /* every contact turned; the new ones formed after the drift */
     if ((rc = contacts_scan(sim, 0))) return rc;
     if (sim->periodic)
         for (size_t k = 0; k < sim->nc; k++) virial_add(sim, &sim->c[k], &sim->ce[k]);

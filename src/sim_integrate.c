@@ -67,7 +67,7 @@ static void box_remap(sand_sim *sim, double dt)
 
 static void drift(sand_sim *sim, double dt)
 {
-    size_t n = sim->n, nc = sim->nc;
+    size_t n = sim->n;
     /* Contact pointers turn with their grain (W07); walls do not turn.
      * Each grain's turn as a matrix once per grain (sand_rotation), in the
      * loop that moves it: one parallel region fewer a step. */
@@ -93,26 +93,10 @@ static void drift(sand_sim *sim, double dt)
         if (wl->mass > 0) wl->travel += dt * (wl->v[0] * wl->axis[0] + wl->v[1] * wl->axis[1] + wl->v[2] * wl->axis[2]);
     }
     if (sim->box_rate > 0) box_remap(sim, dt);
-    /* Per contact, in one loop: the pointers turned by their grains'
-     * matrices, and the twisting angle integrating the relative spin
-     * about the normal. */
-    int twist = (sim->state & SIM_STATE_TWIST) != 0;
-    if (!A && !twist) return;
-    static const double zero[3] = {0, 0, 0};
-    SIM_FOR(sim, nc, k, {
-        sim_contact *c = &sim->c[k];
-        sand_contact *q = &c->pub;
-        if (A) {
-            sand_rotate_by(q->n1, A[c->i]);
-            if (!q->j_is_wall) sand_rotate_by(q->n2, A[c->j]);
-        }
-        if (twist) {
-            const double *wi = sim->g[c->i].w;
-            const double *wj = q->j_is_wall ? zero : sim->g[c->j].w;
-            q->phi += dt * ((wi[0] - wj[0]) * q->n[0] + (wi[1] - wj[1]) * q->n[1] +
-                            (wi[2] - wj[2]) * q->n[2]);
-        }
-    });
+    /* The contacts' pointers and twisting angles turn when the contacts
+     * are next read, in the loop that evaluates them (sand_contacts_turn):
+     * one pass over the contacts fewer a step. */
+    sim->turn_pending = A != NULL || (sim->state & SIM_STATE_TWIST);
 }
 
 int sand_integrate_forces(sand_sim *s)

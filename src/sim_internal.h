@@ -77,6 +77,7 @@ typedef struct sim_cflag {
     double dloss;                /* the first dissipative normal channel's loss */
     unsigned slipped;            /* springs (bits) that slipped */
     unsigned char broken, exact;
+    unsigned char fused;         /* evaluated by the fused evaluation (sim_contact.c) */
 } sim_cflag;
 
 /* A contact's geometry at this step's evaluation, and the JKR root y of
@@ -204,6 +205,10 @@ struct sand_sim {
     size_t *gc_start, *gc_k, *wc_k;
     size_t gc_start_cap, gc_k_cap, wc_k_cap, nwc;
     int gc_valid;
+    int turn_pending;    /* the contacts' turn over the last drift is yet to be done
+                            (sand_contacts_turn; sim->rot holds the grains' turns) */
+    int fused;           /* the common contacts by the fused evaluation (sim_contact.c) ... */
+    uint64_t fused_evals;/* ... how many it took on the one-thread path (its test) */
     int threads;         /* threads asked for (sand_sim_set_threads; 0: OMP_NUM_THREADS, else 1) ... */
     int nthreads;        /* ... and used */
     /* neighbour list: CSR over grains, j > i; contact index or -1 */
@@ -364,6 +369,10 @@ SAND_INTERNAL int sand_impact_initial(const sand_sim *sim, const sim_pairc *pc, 
 SAND_INTERNAL int sand_contacts_update(sand_sim *sim);   /* forces of all contacts */
 SAND_INTERNAL int sand_contacts_initial(sand_sim *sim);  /* contacts at t = 0 */
 SAND_INTERNAL int sand_fixes_apply(sand_sim *sim);       /* event energy corrections */
+/* The drift's turn of the contacts' pointers and twisting angles, if it
+ * is yet to be done (the evaluation does it as it reads each contact;
+ * before the neighbour build reorders the grains, all at once). */
+SAND_INTERNAL void sand_contacts_turn(sand_sim *sim);
 
 /* sim_cells.c */
 SAND_INTERNAL int sand_cells_build(sand_sim *sim);       /* neighbour lists, now */

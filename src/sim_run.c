@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include "sim_channel.h"
 
 /* A pair whose contact at rest already compresses it beyond R/4 is
@@ -141,6 +142,10 @@ int sand_sim_prepare(sand_sim *s)
 {
     if (s->prepared) return SAND_OK;
     sand_channels_prepare(s);
+    /* SAND_FUSED=0: every contact through the channel table's rows (the
+     * fused evaluation's check, tests/test-fused.sh; the same results) */
+    const char *fz = getenv("SAND_FUSED");
+    s->fused = !(fz && !strcmp(fz, "0"));
     int rc = pairs_prepare(s);
     if (rc) return rc;
     double rmin = INFINITY, dcmax = 0;

@@ -58,20 +58,6 @@ static double slip_loss(const sand_sim *sim, double k, const double s_old[3],
 
 /* ---- rolling ---- */
 
-/* The pointers are moved back to a spring's limit by a few fixed-point
- * steps, each exact to first order: the excess |s|/lim - 1 falls from
- * ~1e-8 to ~1e-13 to round-off (~1e-15) in three steps, and a test of
- * |s| <= lim alone then failed on round-off and ran the cap of four in
- * 2/3 of the slips (21 % of the paper-size cake's run). Within SLIP_TOL R
- * of the limit the step is done: 3e-12 of silica's xi_crit (8 A, R =
- * 0.3 um), the second step lands there. */
-#define SLIP_TOL 1e-14
-static inline int beyond(const double s[3], double lim, double R)
-{
-    double l = lim + SLIP_TOL * R;
-    return sand_dot3(s, s) > l * l;
-}
-
 /* Move both pointers back so that |xi| <= lim, with r_i e_i = r_j e_j so
  * that zeta is unchanged (to first order; repeated for the
  * normalisation). A plane (r_j -> inf): n2 stays, its contact point r_j
@@ -94,7 +80,7 @@ static inline void roll_step(const sand_sim *sim, sim_contact *c, sim_tangent *t
 
 static void roll_back(const sand_sim *sim, sim_contact *c, sim_tangent *t, double lim)
 {
-    for (int it = 0; it < WALK_MAX && beyond(t->xi, lim, c->pc->p.R); it++) roll_step(sim, c, t, lim);
+    for (int it = 0; it < WALK_MAX && sand_slip_beyond(t->xi, lim, c->pc->p.R); it++) roll_step(sim, c, t, lim);
 }
 
 /* The rolling limit (DT97, W07): one lane of sand_springs_roll4. */
@@ -139,10 +125,10 @@ static int slide_slip(const sand_sim *sim, sim_contact *c, sim_tangent *t)
 {
     const sand_pair *p = &c->pc->p;
     sand_contact *q = &c->pub;
-    if (!beyond(t->zeta, p->xi_slide, p->R)) return 0;
+    if (!sand_slip_beyond(t->zeta, p->xi_slide, p->R)) return 0;
     /* Sliding limit (W07): move the pointers so that |zeta| = xi_slide,
      * with e_i = -e_j so that xi is unchanged. */
-    for (int it = 0; it < 4 && beyond(t->zeta, p->xi_slide, p->R); it++) {
+    for (int it = 0; it < 4 && sand_slip_beyond(t->zeta, p->xi_slide, p->R); it++) {
         double f_back = 1.0 - p->xi_slide / sqrt(sand_dot3(t->zeta, t->zeta));
         if (t->plane) {
             /* r_j -> inf: n1's share r_i/(r_i + r_j) -> 0, the plane's
@@ -268,7 +254,7 @@ void sand_springs_roll4(const sand_sim *sim, sim_contact *const c[4], sim_tangen
     int walk[4] = {0};
     for (size_t l = 0; l < m; l++) {
         const sand_pair *p = &c[l]->pc->p;
-        walk[l] = beyond(t[l]->xi, p->xi_roll, p->R);
+        walk[l] = sand_slip_beyond(t[l]->xi, p->xi_roll, p->R);
         slipped[l] = walk[l] ? SAND_CH_ROLL : 0;
     }
     for (int it = 0; it < WALK_MAX; it++) {
@@ -277,7 +263,7 @@ void sand_springs_roll4(const sand_sim *sim, sim_contact *const c[4], sim_tangen
             if (!walk[l]) continue;
             const sand_pair *p = &c[l]->pc->p;
             roll_step(sim, c[l], t[l], p->xi_roll);
-            walk[l] = it + 1 < WALK_MAX && beyond(t[l]->xi, p->xi_roll, p->R);
+            walk[l] = it + 1 < WALK_MAX && sand_slip_beyond(t[l]->xi, p->xi_roll, p->R);
             any |= walk[l];
         }
         if (!any) break;

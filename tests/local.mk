@@ -50,6 +50,11 @@ check_PROGRAMS += tests/test-jkr-roots
 tests_test_jkr_roots_LDADD = $(TAP_LDADD)
 tests_test_jkr_roots_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-jkr-roots
+# The fused evaluation of the common contact against the rows (issue 12).
+check_PROGRAMS += tests/test-fused
+tests_test_fused_LDADD = $(TAP_LDADD)
+tests_test_fused_LDFLAGS = $(TAP_STATIC)
+TESTS += tests/test-fused
 # The compression observer's hull, with the points that cannot be its
 # vertices dropped first (issue 12).
 check_PROGRAMS += tests/test-hull2d
