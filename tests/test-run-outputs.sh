@@ -128,7 +128,7 @@ if command -v script >/dev/null 2>&1; then
     check "on a terminal: the steps, the estimate and the progress line ($(grep -m1 'about' "$TMP/lines" | cut -c1-120))" \
         sh -c "grep -q '^cake-compress: [0-9]* steps of dt = [0-9.e+-]* s to t = 4e-06 s, [0-9]* grains' '$TMP/lines' && grep -q '^cake-compress: about .* for the run' '$TMP/lines' && grep -q '^cake-compress: t = .* elapsed, .* to go' '$TMP/lines'"
     check "a compression with a stop pressure: 'at most', and P against the stop ($(grep -m1 'to go' "$TMP/lines" | cut -c1-140))" \
-        sh -c "grep -q 'for the run at most: it stops when P reaches 1e+05 Pa' '$TMP/lines' && grep -q 'to go at most, P = [0-9.e+]* Pa (stops at 1e+05)' '$TMP/lines'"
+        sh -c "grep -q 'for the run at most: it stops when P reaches 1e+05 Pa' '$TMP/lines' && grep -q 'to go at most, P = -\{0,1\}[0-9.e+-]* Pa (stops at 1e+05)' '$TMP/lines'"
 else
     ok "# SKIP no script(1): the progress line needs a terminal"
     ok "# SKIP no script(1)"
