@@ -5,6 +5,9 @@
  * the work of its entering, leaving and near-touch steps exact. */
 #include "config.h"
 #include <math.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 #include "sim_channel.h"
 
 static void normal_pair(const sand_sim *sim, sim_pairc *pc)
@@ -81,6 +84,40 @@ void sand_jkr_roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m)
         live[l] = 1;
         any = 1;
     }
+#ifdef __SSE2__
+    /* Two lanes a register: jkr_step's and the test's operations, each
+     * correctly rounded as the scalar one is, on half the instructions
+     * (the roots were a fifth of a dense aggregate's step). */
+    const __m128d four = _mm_set1_pd(4.0), c23 = _mm_set1_pd(2.0 / 3.0), half = _mm_set1_pd(0.5),
+                  tol = _mm_set1_pd(JKR_TOL), absmask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+    __m128d Y[2], W[2], LIVE[2], DONE[2];
+    for (int h = 0; h < 2; h++) {
+        Y[h] = _mm_loadu_pd(y + 2 * h);
+        W[h] = _mm_loadu_pd(w + 2 * h);
+        LIVE[h] = _mm_castsi128_pd(_mm_set_epi64x(-(long long)live[2 * h + 1], -(long long)live[2 * h]));
+        DONE[h] = _mm_setzero_pd();
+    }
+    for (int it = 0; it < JKR_ITER && any; it++) {
+        for (int h = 0; h < 2; h++) {
+            __m128d yy = Y[h], y3 = _mm_mul_pd(_mm_mul_pd(yy, yy), yy);
+            __m128d dg = _mm_sub_pd(_mm_mul_pd(four, y3), c23);
+            __m128d g = _mm_sub_pd(_mm_sub_pd(_mm_mul_pd(y3, yy), _mm_mul_pd(c23, yy)), W[h]);
+            __m128d step = _mm_div_pd(g, dg), yn = _mm_sub_pd(yy, step);
+            __m128d go = _mm_andnot_pd(_mm_cmplt_pd(dg, half), LIVE[h]);
+            __m128d end = _mm_cmple_pd(_mm_and_pd(step, absmask), _mm_mul_pd(tol, yn));
+            Y[h] = _mm_or_pd(_mm_and_pd(go, yn), _mm_andnot_pd(go, yy));
+            DONE[h] = _mm_or_pd(DONE[h], _mm_and_pd(go, end));
+            LIVE[h] = _mm_andnot_pd(end, go);
+        }
+        any = _mm_movemask_pd(_mm_or_pd(LIVE[0], LIVE[1])) != 0;
+    }
+    for (int h = 0; h < 2; h++) {
+        _mm_storeu_pd(y + 2 * h, Y[h]);
+        int d = _mm_movemask_pd(DONE[h]);
+        done[2 * h] = d & 1;
+        done[2 * h + 1] = d >> 1 & 1;
+    }
+#else
     for (int it = 0; it < JKR_ITER && any; it++) {
         any = 0;
         for (int l = 0; l < 4; l++) {
@@ -93,6 +130,7 @@ void sand_jkr_roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m)
             any |= live[l];
         }
     }
+#endif
     for (size_t l = 0; l < m; l++)
         if (done[l]) pre[k + l].y = y[l];
 }
