@@ -24,8 +24,10 @@ static inline double urand(void)
 /* A 6 x 6 x 4 cell fcc block of grains of radius r at the JKR rest
  * overlap filling a periodic box in x, y and z (12 contacts a grain), the
  * box shifted by a/4 so that no grain lies on its face; velocities drawn
- * in [-vmax/2, vmax/2) per component; prepared. */
-static inline sand_sim *box_crystal(const sand_material *m, double r, double vmax, int threads, double rate)
+ * in [-vmax/2, vmax/2) per component; not yet prepared (box_crystal
+ * prepares it). */
+static inline sand_sim *box_crystal_unprepared(const sand_material *m, double r, double vmax, int threads,
+                                               double rate)
 {
     sand_pair p;
     MUST(sand_pair_init(&p, m, r, r));
@@ -43,6 +45,12 @@ static inline sand_sim *box_crystal(const sand_material *m, double r, double vma
         MUST_INDEX(sand_sim_add_grain(s, g.x[i], v, NULL, g.r[i]));
     }
     sand_grains_free(&g);
+    return s;
+}
+
+static inline sand_sim *box_crystal(const sand_material *m, double r, double vmax, int threads, double rate)
+{
+    sand_sim *s = box_crystal_unprepared(m, r, vmax, threads, rate);
     MUST(sand_sim_prepare(s));
     return s;
 }

@@ -81,24 +81,8 @@ static sand_sim *block(const sand_material *m, double vmax, unsigned channels, i
  * with every channel on but the asperity's; fused on or off. */
 static sand_sim *periodic(const sand_material *m, int fused)
 {
-    double r = 0.6e-4;
-    sand_pair p;
-    MUST(sand_pair_init(&p, m, r, r));
-    sand_grains g;
-    sand_grains_init(&g);
-    MUST(sand_build_ccp(&g, m, r, 6, 6, 4, 0));
-    double a = sqrt(2.0) * (2 * r - p.delta0), L[3] = {6 * a, 6 * a, 4 * a}, lo[3] = {-a / 4, -a / 4, -a / 4};
-    sand_sim *s = MUST_PTR(sand_sim_alloc(m));
-    MUST(sand_sim_set_periodic(s, 7, L, lo));
+    sand_sim *s = box_crystal_unprepared(m, 0.6e-4, 2e2, 1, 2e5);
     MUST(sand_sim_set_channels(s, SAND_CH_ALL & ~SAND_CH_ASPERITY));
-    MUST(sand_sim_set_strain_rate(s, 2e5));
-    MUST(sand_sim_set_threads(s, 1));
-    box_rng = 12345;
-    for (size_t i = 0; i < g.n; i++) {
-        double v[3] = {2e2 * (urand() - 0.5), 2e2 * (urand() - 0.5), 2e2 * (urand() - 0.5)};
-        MUST_INDEX(sand_sim_add_grain(s, g.x[i], v, NULL, g.r[i]));
-    }
-    sand_grains_free(&g);
     MUST(sand_sim_prepare(s));
     s->fused = fused;
     return s;
