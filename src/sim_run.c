@@ -143,7 +143,7 @@ int sand_sim_prepare(sand_sim *s)
     if (s->prepared) return SAND_OK;
     sand_channels_prepare(s);
     /* SAND_FUSED=0: every contact through the channel table's rows (the
-     * fused evaluation's check, tests/test-fused.sh; the same results) */
+     * fused evaluation's check, tests/test-fused.c; the same results) */
     const char *fz = getenv("SAND_FUSED");
     s->fused = !(fz && !strcmp(fz, "0"));
     int rc = pairs_prepare(s);

@@ -3,8 +3,8 @@
  * same run with it and without (sim->fused = 0, as SAND_FUSED=0 sets it)
  * leaves every grain, every contact's state, the energies and the counts
  * the same to the last bit, on scenes where the fused evaluation takes
- * most contacts and the rows the rest (breaks, slips, exact steps, new
- * contacts, walls). */
+ * most contacts (and hands the slipping ones' springs to the rows) and
+ * the rows the rest (breaks, near-touch steps, new contacts, walls). */
 #include "config.h"
 #include <math.h>
 #include <stdio.h>
