@@ -594,7 +594,10 @@ static int run_progress(const sand_sim *sim, const sand_event *ev, void *ctx)
                 until, (double)steps / el, (unsigned long long)steps);
         r->estimated = 1;
     }
-    fmt_span(eta, sizeof eta, frac > 0 ? el * (1 - frac) / frac : 0);
+    /* The rate over this process's steps: a resumed run did the steps
+     * before its checkpoint in another. */
+    uint64_t step = run_step_of(sim), done = step - r->step0;
+    fmt_span(eta, sizeof eta, done ? el * ((double)r->steps - (double)step) / (double)done : 0);
     fmt_span(elapsed, sizeof elapsed, el);
     fprintf(stderr, "\r%s: t = %.3e s of %.3e s (%5.1f %%), %s elapsed, %s to go%s   ", r->s->name, t, T,
             100 * frac, elapsed, eta, stop);
