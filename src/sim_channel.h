@@ -101,6 +101,9 @@ SAND_INTERNAL void sand_channels_prepare(sand_sim *sim);
  * normal channel finds from each contact's last one, or 0 where that
  * search falls back (no last root, near pull-off, beyond the break). */
 SAND_INTERNAL void sand_jkr_roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m);
+/* The same, scalar != 0: in the scalar lanes (the code of a build
+ * without SSE2), which tests/test-jkr-roots.c holds to the SSE2 lanes. */
+SAND_INTERNAL void sand_jkr_roots_lanes(const sand_sim *sim, sim_pre *pre, size_t k, size_t m, int scalar);
 
 /* The springs of contact c (sim_springs.c; at least one spring channel
  * on): slips (the bits of the channels that slipped, into *slipped, and

@@ -67,27 +67,31 @@ static double jkr_radius_warm(const sand_pair *p, double delta, double *y_io)
     return a;
 }
 
-/* jkr_radius_warm's search for up to four contacts at once, each lane
- * taking the steps it would take alone (a lane that has ended keeps its
- * y); a lane whose search would fall back is left to it (y = 0). */
-void sand_jkr_roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m)
+/* The Newton steps of jkr_radius_warm in four lanes (a lane that has
+ * ended keeps its y; done: ended by the test, not by a fall-back). */
+static void lanes_scalar(double y[4], const double w[4], int live[4], int done[4])
 {
-    double y[4] = {1, 1, 1, 1}, w[4] = {0};
-    int live[4] = {0}, done[4] = {0}, any = 0;
-    for (size_t l = 0; l < m; l++) {
-        const sim_contact *c = &sim->c[k + l];
-        const sand_pair *p = &c->pc->p;
-        pre[k + l].y = 0.0;
-        if (!(c->y > 0) || pre[k + l].delta < -p->delta_c) continue;
-        y[l] = c->y;
-        w[l] = jkr_w(p, pre[k + l].delta);
-        live[l] = 1;
-        any = 1;
+    int any = live[0] | live[1] | live[2] | live[3];
+    for (int it = 0; it < JKR_ITER && any; it++) {
+        any = 0;
+        for (int l = 0; l < 4; l++) {
+            double dg, step = jkr_step(y[l], w[l], &dg);
+            double yn = y[l] - step;
+            int go = live[l] & !(dg < 0.5), end = fabs(step) <= JKR_TOL * yn;
+            y[l] = go ? yn : y[l];
+            done[l] |= go & end;
+            live[l] = go & !end;
+            any |= live[l];
+        }
     }
+}
+
 #ifdef __SSE2__
-    /* Two lanes a register: jkr_step's and the test's operations, each
-     * correctly rounded as the scalar one is, on half the instructions
-     * (the roots were a fifth of a dense aggregate's step). */
+/* The same, two lanes a register: jkr_step's and the test's operations,
+ * each correctly rounded as the scalar one is, on half the instructions
+ * (the roots were a fifth of a dense aggregate's step). */
+static void lanes_sse2(double y[4], const double w[4], const int live[4], int done[4])
+{
     const __m128d four = _mm_set1_pd(4.0), c23 = _mm_set1_pd(2.0 / 3.0), half = _mm_set1_pd(0.5),
                   tol = _mm_set1_pd(JKR_TOL), absmask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
     __m128d Y[2], W[2], LIVE[2], DONE[2];
@@ -97,6 +101,7 @@ void sand_jkr_roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m)
         LIVE[h] = _mm_castsi128_pd(_mm_set_epi64x(-(long long)live[2 * h + 1], -(long long)live[2 * h]));
         DONE[h] = _mm_setzero_pd();
     }
+    int any = live[0] | live[1] | live[2] | live[3];
     for (int it = 0; it < JKR_ITER && any; it++) {
         for (int h = 0; h < 2; h++) {
             __m128d yy = Y[h], y3 = _mm_mul_pd(_mm_mul_pd(yy, yy), yy);
@@ -117,22 +122,38 @@ void sand_jkr_roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m)
         done[2 * h] = d & 1;
         done[2 * h + 1] = d >> 1 & 1;
     }
-#else
-    for (int it = 0; it < JKR_ITER && any; it++) {
-        any = 0;
-        for (int l = 0; l < 4; l++) {
-            double dg, step = jkr_step(y[l], w[l], &dg);
-            double yn = y[l] - step;
-            int go = live[l] & !(dg < 0.5), end = fabs(step) <= JKR_TOL * yn;
-            y[l] = go ? yn : y[l];
-            done[l] |= go & end;
-            live[l] = go & !end;
-            any |= live[l];
-        }
-    }
+}
 #endif
+
+/* jkr_radius_warm's search for up to four contacts at once, each lane
+ * taking the steps it would take alone; a lane whose search would fall
+ * back is left to it (y = 0). */
+void sand_jkr_roots_lanes(const sand_sim *sim, sim_pre *pre, size_t k, size_t m, int scalar)
+{
+    double y[4] = {1, 1, 1, 1}, w[4] = {0};
+    int live[4] = {0}, done[4] = {0};
+    for (size_t l = 0; l < m; l++) {
+        const sim_contact *c = &sim->c[k + l];
+        const sand_pair *p = &c->pc->p;
+        pre[k + l].y = 0.0;
+        if (!(c->y > 0) || pre[k + l].delta < -p->delta_c) continue;
+        y[l] = c->y;
+        w[l] = jkr_w(p, pre[k + l].delta);
+        live[l] = 1;
+    }
+#ifdef __SSE2__
+    if (!scalar) lanes_sse2(y, w, live, done);
+    else
+#endif
+        lanes_scalar(y, w, live, done);
+    (void)scalar;
     for (size_t l = 0; l < m; l++)
         if (done[l]) pre[k + l].y = y[l];
+}
+
+void sand_jkr_roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m)
+{
+    sand_jkr_roots_lanes(sim, pre, k, m, 0);
 }
 
 /* F(a) of PD08 eq. 13: F = 4 F_c ((a/a0)^3 - (a/a0)^(3/2)) = 4 F_c y^3 (y^3 - 1),

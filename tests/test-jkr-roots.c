@@ -4,7 +4,8 @@
  * start; where that search would fall back (no last root, near pull-off,
  * beyond the break) the batch leaves the contact to it. Cases: roots
  * warm-started from an overlap one step, many steps and far away, over
- * the stable branch from the break to R/4, in lanes of 1 to 4. */
+ * the stable branch from the break to R/4, in lanes of 1 to 4; and the
+ * scalar lanes (a build without SSE2) against the SSE2 ones. */
 #include "config.h"
 #include <math.h>
 #include <stdio.h>
@@ -31,7 +32,7 @@ static double root(const sand_pair *p, double delta)
 
 int main(void)
 {
-    tap_plan(4);
+    tap_plan(5);
     sand_material si;
     MUST(sand_material_preset("silica", &si));
     sim_pairc pc;
@@ -49,7 +50,7 @@ int main(void)
 
     unsigned long long s = 0x9e3779b97f4a7c15ULL;
     double lo = -p->delta_c, hi = 0.25 * p->R, d0 = p->delta0;
-    long cases = 0, common = 0, common_batched = 0, batched = 0, same = 0, fell_back_ok = 0, fell_back = 0, force_same = 0;
+    long lanes_same = 0, cases = 0, common = 0, common_batched = 0, batched = 0, same = 0, fell_back_ok = 0, fell_back = 0, force_same = 0;
     for (int trial = 0; trial < 50000; trial++) {
         size_t m = 1 + (size_t)(4 * uniform(&s));
         double y_warm[4], delta[4];
@@ -68,6 +69,11 @@ int main(void)
             pre[l].delta = delta[l];
         }
         sand_jkr_roots(&sim, pre, 0, m);
+        /* the scalar lanes (a build without SSE2) from the same start */
+        sim_pre pre_s[4];
+        memcpy(pre_s, pre, sizeof pre);
+        sand_jkr_roots_lanes(&sim, pre_s, 0, m, 1);
+        for (size_t l = 0; l < m; l++) lanes_same += memcmp(&pre_s[l].y, &pre[l].y, sizeof pre[l].y) == 0;
         for (size_t l = 0; l < m; l++) {
             /* alone: the normal channel with nothing found beforehand */
             sim.npre = 0;
@@ -102,6 +108,8 @@ int main(void)
             }
         }
     }
+    tap_ok(lanes_same == cases, "%ld of %ld roots in the scalar lanes are bit for bit those of the SSE2 lanes "
+           "(the same where SSE2 is not built)", lanes_same, cases);
     tap_ok(same == batched, "%ld of %ld roots found side by side are bit for bit those found alone", same, batched);
     tap_ok(force_same == batched, "%ld of %ld forces from a root found beforehand are those found alone", force_same,
            batched);
