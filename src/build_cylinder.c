@@ -216,3 +216,14 @@ int sand_grains_filling_factor(const sand_grains *g, const sand_cylinder *cyl,
     *phi = vol / (M_PI * f.R * f.R * 2.0 * f.H2);
     return SAND_OK;
 }
+
+int sand_grains_filling_slab(const sand_grains *g, int axis, double lo, double hi, double area, double *phi)
+{
+    if (axis < 0 || axis > 2) return sand_error(SAND_EINVAL, "slab: axis %d is not 0, 1 or 2", axis);
+    if (!(hi > lo) || !(area > 0) || !isfinite(area))
+        return sand_error(SAND_EINVAL, "slab: expected lo < hi and area > 0, got lo %g, hi %g, area %g", lo, hi, area);
+    double vol = 0.0;
+    for (size_t i = 0; i < g->n; i++) vol += sphere_slab(g->r[i], lo - g->x[i][axis], hi - g->x[i][axis]);
+    *phi = vol / (area * (hi - lo));
+    return SAND_OK;
+}

@@ -37,8 +37,8 @@ static int bin_push(bin *b, size_t i)
     return SAND_OK;
 }
 
-int sand_build_rbd(sand_grains *g, const sand_material *m, double r,
-                   size_t n, double side, int substrate, uint64_t seed)
+int sand_build_rbd_periodic(sand_grains *g, const sand_material *m, double r, size_t n, double side,
+                            int substrate, unsigned periodic, uint64_t seed)
 {
     sand_grains_free(g);
     if (n < 1)
@@ -60,6 +60,7 @@ int sand_build_rbd(sand_grains *g, const sand_material *m, double r,
     if (nb > 4096)
         nb = 4096;
     const double bw = side / (double)nb; /* bin width >= D (or capped count) */
+    const int px = periodic & 1, py = periodic >> 1 & 1;
     bin *bins = calloc(nb * nb, sizeof *bins);
     if (!bins)
         return sand_error(SAND_ENOMEM, "rbd: out of memory for %zu bins", nb * nb);
@@ -81,14 +82,21 @@ int sand_build_rbd(sand_grains *g, const sand_material *m, double r,
         } else {
             long bx = (long)(x / bw), by = (long)(y / bw);
             double z_hit = -INFINITY;
-            for (long i = bx - span; i <= bx + span; i++)
-                for (long j = by - span; j <= by + span; j++) {
+            for (long i0 = bx - span; i0 <= bx + span; i0++)
+                for (long j0 = by - span; j0 <= by + span; j0++) {
+                    /* a periodic axis wraps the bins (a bin seen twice
+                     * when nb is small changes no maximum) */
+                    long i = px ? (i0 % (long)nb + (long)nb) % (long)nb : i0;
+                    long j = py ? (j0 % (long)nb + (long)nb) % (long)nb : j0;
                     if (i < 0 || j < 0 || i >= (long)nb || j >= (long)nb)
                         continue;
                     const bin *b = &bins[(size_t)i * nb + (size_t)j];
                     for (size_t k = 0; k < b->n; k++) {
                         const double *q = g->x[b->idx[k]];
-                        double h2 = (q[0] - x) * (q[0] - x) + (q[1] - y) * (q[1] - y);
+                        double dx = q[0] - x, dy = q[1] - y;
+                        if (px) dx -= side * nearbyint(dx / side);   /* the nearest image */
+                        if (py) dy -= side * nearbyint(dy / side);
+                        double h2 = dx * dx + dy * dy;
                         if (h2 < D2) {
                             double zc = q[2] + sqrt(D2 - h2); /* first reach of D from above */
                             if (zc > z_hit)
@@ -126,4 +134,10 @@ int sand_build_rbd(sand_grains *g, const sand_material *m, double r,
     }
     g->seed = seed;
     return SAND_OK;
+}
+
+int sand_build_rbd(sand_grains *g, const sand_material *m, double r,
+                   size_t n, double side, int substrate, uint64_t seed)
+{
+    return sand_build_rbd_periodic(g, m, r, n, side, substrate, 0, seed);
 }

@@ -35,7 +35,7 @@ src_libsand_la_LDFLAGS = -version-info $(SAND_LT_VERSION) -no-undefined
 # is the built-in NAME (in this order in `sand list`).
 SAND_SCENE_FILES = scenes/pair-flat.cfg scenes/pair-equal.cfg scenes/vibration.cfg \
 	scenes/chain50.cfg scenes/ice-chain100.cfg scenes/cake-compress.cfg \
-	scenes/cake-compress-plane.cfg scenes/cake-compress-rbd.cfg \
+	scenes/cake-compress-plane.cfg scenes/cake-compress-rbd.cfg scenes/cake-compress-periodic.cfg \
 	scenes/sound-rbd-weak.cfg scenes/sound-rbd-strong.cfg \
 	scenes/sound-ccp.cfg scenes/sound-ccp-wallgrain.cfg scenes/box-compress.cfg
 EXTRA_DIST += $(SAND_SCENE_FILES) src/scene_builtin.awk

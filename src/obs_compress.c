@@ -17,6 +17,7 @@ struct sand_compress {
     double x_moving0;       /* its initial coordinate along the axis */
     double centre[2];       /* the inner cylinder's axis (across coordinates) */
     double area0;           /* S [cm^2]: the pressure's cross-section */
+    int periodic;           /* the box repeats across the axis: a laterally infinite cake */
     double hull0[3];        /* initial hull areas at offsets 0, r, 2r */
     double r_grain;         /* the grains' radius (grain 0) */
     size_t steps;           /* in the current window */
@@ -132,6 +133,8 @@ static int inner_phi(sand_compress *c, double lo, double hi, double R, double *p
     return sand_grains_filling_factor(&c->g, &cyl, 1, phi);
 }
 
+static int window_close(sand_compress *c, const sand_compress_row *row);
+
 static int window_end(sand_compress *c, const sand_sim *s)
 {
     const sand_compress_opts *o = &c->o;
@@ -152,6 +155,16 @@ static int window_end(sand_compress *c, const sand_sim *s)
     row.on_curve = c->on_curve;
     int rc;
     double phi_in = NAN;
+    if (c->periodic) {
+        /* no lateral edge: phi over the box's whole slab between the
+         * walls, no edge error, the cross-section the box's */
+        if (!(row.height > 0)) row.phi = NAN;
+        else if ((rc = sand_grains_filling_slab(&c->g, c->a, lo, hi, c->area0, &row.phi))) return rc;
+        row.phi_err = 0;
+        row.area_ratio = 1;
+        row.area_ratio_err = 0;
+        return window_close(c, &row);
+    }
     if (row.height > 0) {
         if ((rc = inner_phi(c, lo, hi, o->inner_radius, &row.phi)) ||
             (rc = inner_phi(c, lo, hi, o->inner_radius - c->r_grain, &phi_in)))
@@ -165,11 +178,19 @@ static int window_end(sand_compress *c, const sand_sim *s)
      * spread of the same ratio between the bare hull and offset 2r. */
     row.area_ratio = A[1] / c->hull0[1];
     row.area_ratio_err = 0.5 * fabs(A[2] / c->hull0[2] - A[0] / c->hull0[0]);
+    return window_close(c, &row);
+}
+
+/* The window's row out, and the next window begun. */
+static int window_close(sand_compress *c, const sand_compress_row *row)
+{
+    const sand_compress_opts *o = &c->o;
+    int rc;
     c->steps = 0;
     c->f_max = -INFINITY;
     c->f_sum = c->f_fixed_sum = 0;
-    if (o->row && (rc = o->row(o->ctx, &row))) return rc;
-    c->stop = o->stop_pressure > 0 && row.on_curve && row.pressure >= o->stop_pressure;
+    if (o->row && (rc = o->row(o->ctx, row))) return rc;
+    c->stop = o->stop_pressure > 0 && row->on_curve && row->pressure >= o->stop_pressure;
     return SAND_OK;
 }
 
@@ -240,12 +261,20 @@ int sand_compress_attach(sand_sim *sim, const sand_compress_opts *o, sand_compre
         c->centre[0] += x[c->u] / (double)n;
         c->centre[1] += x[c->v] / (double)n;
     }
+    double L[3], O[3];
+    unsigned per = sand_sim_periodic(sim, L, O);
+    c->periodic = (per >> c->u & 1) && (per >> c->v & 1);
     grains_take(c, sim);
-    cross_section(c, c->hull0);
     int rc = SAND_OK;
-    if (!(c->hull0[0] > 0))
-        rc = sand_error(SAND_EINVAL, "compression: the cake has no cross-section (its grains touch nothing, or lie "
-                        "on a line)");
+    if (c->periodic) {
+        /* the hull of a cake that repeats is the box's cross-section */
+        for (int k = 0; k < 3; k++) c->hull0[k] = L[c->u] * L[c->v];
+    } else {
+        cross_section(c, c->hull0);
+        if (!(c->hull0[0] > 0))
+            rc = sand_error(SAND_EINVAL, "compression: the cake has no cross-section (its grains touch nothing, or "
+                            "lie on a line)");
+    }
     c->area0 = o->area0 > 0 ? o->area0 : c->hull0[1];
     c->f_max = -INFINITY;
     c->t_attach = sand_sim_time(sim);
@@ -278,6 +307,7 @@ int sand_compress_state_io(sand_compress *c, sand_ckpt *k)
 }
 
 double sand_compress_area0(const sand_compress *c) { return c->area0; }
+int sand_compress_periodic(const sand_compress *c) { return c->periodic; }
 
 void sand_compress_free(sand_compress *c)
 {

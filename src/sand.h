@@ -826,6 +826,10 @@ typedef struct sand_compress_opts {
 typedef struct sand_compress sand_compress;
 int sand_compress_attach(sand_sim *sim, const sand_compress_opts *o, sand_compress **c);
 double sand_compress_area0(const sand_compress *c);   /* S [cm^2] */
+/* 1: the box repeats across the axis (a laterally infinite cake): S is
+ * the box's cross-section, the filling factor the whole slab's between
+ * the walls (no edge: its error 0), A/A0 = 1. */
+int sand_compress_periodic(const sand_compress *c);
 void sand_compress_free(sand_compress *c);
 
 /* The compression curve in a shrinking periodic box (obs_box.c; x, y, z
@@ -920,6 +924,12 @@ int sand_build_pca(sand_grains *g, const sand_material *m, double r,
  * its equilibrium height r - delta0(grain, flat). */
 int sand_build_rbd(sand_grains *g, const sand_material *m, double r,
                    size_t n, double side, int substrate, uint64_t seed);
+/* The same, periodic along x (bit 0 of periodic) and/or y (bit 1) with
+ * period side: a drop meets the nearest image of every grain, so the
+ * cake repeats without seams (a box periodic on those axes, length side,
+ * origin 0, holds it: the laterally infinite cake of a laboratory). */
+int sand_build_rbd_periodic(sand_grains *g, const sand_material *m, double r, size_t n, double side,
+                            int substrate, unsigned periodic, uint64_t seed);
 /* Cubic close packing (fcc) of nx*ny*nz cubic cells, 4 grains each,
  * nearest neighbours at 2r - delta0 (lattice constant sqrt(2)(2r-delta0)),
  * cell corner at the origin. seed != 0 turns the block by a uniformly
@@ -949,6 +959,11 @@ int sand_grains_cut_cylinder_kept(sand_grains *g, const sand_cylinder *cyl, size
 int sand_grains_filling_factor(const sand_grains *g,
                                const sand_cylinder *cyl, int exact,
                                double *phi);
+/* Filling factor of a slab: the grains' volume between lo and hi along
+ * axis (0, 1, 2; partial grains in part, exactly) over area (hi - lo),
+ * area the slab's cross-section [cm^2] (a box periodic across the axis:
+ * its lengths' product). */
+int sand_grains_filling_slab(const sand_grains *g, int axis, double lo, double hi, double area, double *phi);
 /* == end builders == */
 
 /* ================================================================== */

@@ -477,10 +477,10 @@ static int resolve_geometry(reader *r, sand_scene *sc)
         if (G->gap == 0)
             return bad_field(r, "geometry.gap", "expected a gap != 0 (0 is the contact threshold itself)");
     }
-    if (sand_scene_field_find("geometry.cut_height", 19, r->kind) && (G->cut_diameter > 0) != (G->cut_height > 0)) {
-        const char *zero = G->cut_diameter > 0 ? "geometry.cut_height" : "geometry.cut_diameter";
-        return bad_field(r, zero, "expected cut_diameter and cut_height both > 0 (a cut) or both 0 (none)");
-    }
+    /* cut_height alone (a slab) is for a box periodic along x and y: resolve_box */
+    if (sand_scene_field_find("geometry.cut_height", 19, r->kind) && G->cut_diameter > 0 && !(G->cut_height > 0))
+        return bad_field(r, "geometry.cut_height", "expected cut_diameter and cut_height both > 0 (a cut) or both 0 "
+                         "(none)");
     if (G->kind == SAND_GEOM_CCP && 4.0 * G->nx * G->ny * G->nz > 1e7) {
         static const char *const cells[] = {"geometry.nx", "geometry.ny", "geometry.nz"};
         return bad_field(r, blame(r, cells, 3), "expected at most 1e7 grains (4 nx ny nz), found %.0f",
@@ -554,6 +554,23 @@ static int resolve_box(reader *r, sand_scene *sc)
     if (sc->box.strain_rate > 0 && sc->n_walls)
         return bad_field(r, "box.strain_rate", "a shrinking box takes no walls (the remap would shear their "
                          "contacts): expected no walls, or box.strain_rate = 0");
+    const __typeof__(sc->geometry) *G = &sc->geometry;
+    int across = (sc->box.periodic & 3) == 3;   /* x and y repeat: the cake is laterally infinite */
+    if (G->cut_height > 0 && !(G->cut_diameter > 0) && !across)
+        return bad_field(r, "geometry.cut_diameter", "expected cut_diameter and cut_height both > 0 (a cut) or both "
+                         "0 (none); cut_height alone (a slab) only in a box periodic along x and y");
+    if (G->kind == SAND_GEOM_RBD)
+        for (int k = 0; k < 2; k++) {
+            /* the deposit repeats with the box: the same square */
+            if (!(sc->box.periodic >> k & 1) || sc->box.fit) continue;
+            if (sc->box.length[k] != G->side)
+                return bad_field(r, len[k], "an RBD cake deposited in a box periodic along %c repeats with it: "
+                                 "expected box.%s = geometry.side = %g cm, found %g", "xyz"[k], len[k] + 4,
+                                 G->side, sc->box.length[k]);
+            if (sc->box.origin[k] != 0)
+                return bad_field(r, org[k], "an RBD cake is deposited in [0, side): expected box.%s = 0, found %g",
+                                 org[k] + 4, sc->box.origin[k]);
+        }
     for (int k = 0; k < sc->n_walls && sc->box.periodic; k++) {
         const sand_scene_wall *W = &sc->walls[k];
         if (!isinf(W->radius))

@@ -39,7 +39,9 @@ static int scene_grains(const sand_scene *s, sand_grains *g, double (**vel)[3], 
         rc = sand_build_pca(g, &s->mat, G->radius, (size_t)G->n, s->seed);
         break;
     case SAND_GEOM_RBD:
-        rc = sand_build_rbd(g, &s->mat, G->radius, (size_t)G->n, G->side, G->substrate, s->seed);
+        /* periodic along the box's lateral axes: the deposit repeats with it */
+        rc = sand_build_rbd_periodic(g, &s->mat, G->radius, (size_t)G->n, G->side, G->substrate,
+                                     s->box.fit ? 0 : s->box.periodic & 3, s->seed);
         break;
     case SAND_GEOM_CCP:
         rc = sand_build_ccp(g, &s->mat, G->radius, (size_t)G->nx, (size_t)G->ny, (size_t)G->nz,
@@ -61,10 +63,14 @@ static int scene_grains(const sand_scene *s, sand_grains *g, double (**vel)[3], 
         break;
     }
     }
-    if (!rc && G->kind >= SAND_GEOM_PCA && G->cut_diameter > 0) {
+    if (!rc && G->kind >= SAND_GEOM_PCA && G->cut_height > 0) {
         /* PD08 sect. 3.1.1: keep the grains inside an upright cylinder
-         * about the centroid. Velocities from a file follow the cut. */
-        sand_cylinder cyl = {{0, 0, 0}, {0, 0, 1}, G->cut_diameter, G->cut_height};
+         * about the centroid. Velocities from a file follow the cut. A
+         * slab (cut_diameter 0, x and y periodic: resolve_box): the
+         * cylinder wider than the box's diagonal seen from the centroid. */
+        double d = G->cut_diameter;
+        if (!(d > 0)) d = 4 * hypot(s->box.length[0], s->box.length[1]);
+        sand_cylinder cyl = {{0, 0, 0}, {0, 0, 1}, d, G->cut_height};
         sand_grains_centroid(g, cyl.c);
         size_t *kept = malloc((g->n ? g->n : 1) * sizeof *kept);
         if (!kept) rc = sand_error(SAND_ENOMEM, "out of memory");
@@ -519,18 +525,29 @@ static int run_compress_row(void *ctx, const sand_compress_row *q)
 static int run_compress_header(scene_run *r, const sand_compress_opts *o)
 {
     char what[1024];
-    snprintf(what, sizeof what,
-             "compression (PD08 sect. 3.1), one row per window of %zu steps: force = the highest force of the grains "
-             "pushing wall %zu (moving) outwards in the window, force_mean its mean, force_fixed_mean the mean on "
-             "wall %zu (fixed); pressure = force / S, S = %.6g cm^2 (%s); height = the gap between the walls' "
-             "surfaces (spheres: their apexes, D - 2R); filling_factor in the cylinder of radius %.4g cm on the "
-             "cake's axis spanning the gap (partial grains in part), its error the difference from the cylinder "
-             "one grain radius narrower; on_curve = 1 from the window in which wall %zu first had %zu contacts; "
-             "area_ratio = A/A0, A the convex hull of the projected centres of the grains in contact grown by a "
-             "grain radius, its error half the spread between the bare hull and two radii",
-             o->window, o->moving, o->fixed, sand_compress_area0(r->comp),
-             o->area0 > 0 ? "the cut cylinder's cross-section" : "the initial A", o->inner_radius, o->moving,
-             o->start_contacts);
+    if (sand_compress_periodic(r->comp))
+        snprintf(what, sizeof what,
+                 "compression (PD08 sect. 3.1) of a cake that repeats with the periodic box across the walls' axis, "
+                 "one row per window of %zu steps: force = the highest force of the grains pushing wall %zu "
+                 "(moving) outwards in the window, force_mean its mean, force_fixed_mean the mean on wall %zu "
+                 "(fixed); pressure = force / S, S = %.6g cm^2 (the box's cross-section); height = the gap between "
+                 "the planes; filling_factor = the grains' volume between them (partial grains in part) over S "
+                 "height: no edge, its error 0; on_curve = 1 from the window in which wall %zu first had %zu "
+                 "contacts; area_ratio = 1 (the box's cross-section does not change)",
+                 o->window, o->moving, o->fixed, sand_compress_area0(r->comp), o->moving, o->start_contacts);
+    else
+        snprintf(what, sizeof what,
+                 "compression (PD08 sect. 3.1), one row per window of %zu steps: force = the highest force of the grains "
+                 "pushing wall %zu (moving) outwards in the window, force_mean its mean, force_fixed_mean the mean on "
+                 "wall %zu (fixed); pressure = force / S, S = %.6g cm^2 (%s); height = the gap between the walls' "
+                 "surfaces (spheres: their apexes, D - 2R); filling_factor in the cylinder of radius %.4g cm on the "
+                 "cake's axis spanning the gap (partial grains in part), its error the difference from the cylinder "
+                 "one grain radius narrower; on_curve = 1 from the window in which wall %zu first had %zu contacts; "
+                 "area_ratio = A/A0, A the convex hull of the projected centres of the grains in contact grown by a "
+                 "grain radius, its error half the spread between the bare hull and two radii",
+                 o->window, o->moving, o->fixed, sand_compress_area0(r->comp),
+                 o->area0 > 0 ? "the cut cylinder's cross-section" : "the initial A", o->inner_radius, o->moving,
+                 o->start_contacts);
     if (sand_csv_header(r->fp[RUN_COMPRESS], &r->info, what, N_COMPRESS_COLS, compress_cols))
         return run_write_error(r, RUN_COMPRESS);
     return SAND_OK;

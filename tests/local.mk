@@ -122,6 +122,9 @@ EXTRA_DIST += tests/test-cli.sh
 TESTS += tests/test-run-edges.sh tests/test-run-outputs.sh tests/test-checkpoint.sh
 EXTRA_DIST += tests/test-run-edges.sh tests/test-run-outputs.sh tests/test-checkpoint.sh \
 	tests/tap.sh
+# Issue 10: the cake that repeats across the walls' axis.
+TESTS += tests/test-compress-periodic.sh
+EXTRA_DIST += tests/test-compress-periodic.sh
 # Issue 15: the ParaView frames (output.vtp) parse and hold frames.xyz's numbers.
 TESTS += tests/test-vtp.sh
 EXTRA_DIST += tests/test-vtp.sh tests/vtp_check.py tests/tap.py

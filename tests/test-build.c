@@ -30,11 +30,20 @@ static double dist(const double a[3], const double b[3])
                 (a[2] - b[2]) * (a[2] - b[2]));
 }
 
+/* The distance to the nearest image of b across x and y, period L. */
+static double dist_xy_periodic(const double a[3], const double b[3], double L)
+{
+    double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+    for (int k = 0; k < 2; k++) d[k] -= L * nearbyint(d[k] / L);
+    return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+}
+
 /* Brute-force O(n^2) neighbour check: how many grains (other than grain 0
  * and those resting on a floor at z_floor, if z_floor is finite) have no
- * neighbour at D to rtol, and the smallest pair distance. */
-static void touch_check(const sand_grains *g, double D, double rtol,
-                        double z_floor, size_t *lonely, double *dmin)
+ * neighbour at D to rtol, and the smallest pair distance; L > 0: the
+ * nearest images across x and y, period L. */
+static void touch_check_in(const sand_grains *g, double D, double rtol, double z_floor, double L,
+                           size_t *lonely, double *dmin)
 {
     *lonely = 0;
     *dmin = INFINITY;
@@ -43,7 +52,7 @@ static void touch_check(const sand_grains *g, double D, double rtol,
         for (size_t j = 0; j < g->n; j++) {
             if (j == i)
                 continue;
-            double d = dist(g->x[i], g->x[j]);
+            double d = L > 0 ? dist_xy_periodic(g->x[i], g->x[j], L) : dist(g->x[i], g->x[j]);
             if (fabs(d - D) < fabs(best - D))
                 best = d;
             if (d < *dmin)
@@ -53,6 +62,12 @@ static void touch_check(const sand_grains *g, double D, double rtol,
         if (i > 0 && !on_floor && !(fabs(best - D) <= rtol * D))
             (*lonely)++;
     }
+}
+
+static void touch_check(const sand_grains *g, double D, double rtol, double z_floor, size_t *lonely,
+                        double *dmin)
+{
+    touch_check_in(g, D, rtol, z_floor, 0, lonely, dmin);
 }
 
 static int same_grains(const sand_grains *a, const sand_grains *b)
@@ -457,6 +472,62 @@ static void test_rbd_filling(void)
            "(Blum & Schraepler 2004)", s1 / ns);
 }
 
+/* RBD periodic along x and y: every drop meets the nearest images, so
+ * the cake repeats without a seam: no pair of nearest images closer than
+ * D, every grain off the floor touching one, and the bulk filling factor
+ * of the whole square (no open edge to avoid) the laboratory's. The
+ * open-edged deposit of the same seed, seen periodically, overlaps across
+ * the seam: the check can tell the two apart. */
+static void test_rbd_periodic(void)
+{
+    sand_grains a, b;
+    sand_grains_init(&a);
+    sand_grains_init(&b);
+    const double D = 2 * r06 - delta0_of(&silica, r06, r06), side = 30 * r06;
+    const double zf = r06 - delta0_of(&silica, r06, SAND_FLAT);
+    int rc = sand_build_rbd_periodic(&a, &silica, r06, 1500, side, 1, 3, 5);
+    rc |= sand_build_rbd(&b, &silica, r06, 1500, side, 1, 5);
+    size_t lonely, lonely_open, out = 0;
+    double dmin, dmin_open;
+    touch_check_in(&a, D, 1e-9, zf, side, &lonely, &dmin);
+    touch_check_in(&b, D, 1e-9, zf, side, &lonely_open, &dmin_open);
+    for (size_t i = 0; i < a.n; i++) out += !(a.x[i][0] >= 0 && a.x[i][0] < side && a.x[i][1] >= 0 && a.x[i][1] < side);
+    tap_ok(rc == 0 && a.n == 1500 && out == 0 && lonely == 0 && dmin >= D * (1 - 1e-9),
+           "rbd periodic along x and y: 1500 grains in [0, side)^2 (%zu outside), each off the floor touching a "
+           "nearest image at D to 1e-9 (%zu do not), none closer (min distance / D = %.12f)", out, lonely, dmin / D);
+    tap_ok(dmin_open < D * (1 - 1e-3),
+           "rbd with open edges, seen periodically, overlaps across the seam (min distance / D = %.4f)",
+           dmin_open / D);
+    double s1 = 0;
+    const int ns = 3;
+    const double big = 40 * r06;
+    for (int s = 1; s <= ns && !rc; s++) {
+        rc = sand_build_rbd_periodic(&a, &silica, r06, 20000, big, 1, 3, (uint64_t)s);
+        double zmax = 0;
+        for (size_t i = 0; i < a.n; i++) zmax = fmax(zmax, a.x[i][2]);
+        double zl = 10 * r06, zh = 0.6 * zmax, phi;
+        rc |= sand_grains_filling_slab(&a, 2, zl, zh, big * big, &phi);
+        s1 += phi;
+    }
+    tap_ok(rc == 0 && fabs(s1 / ns - 0.15) <= 0.01,
+           "rbd periodic: bulk filling factor of the whole square %.4f (sand_grains_filling_slab), the laboratory "
+           "RBD value 0.15 +- 0.01 (Blum & Schraepler 2004)", s1 / ns);
+    /* the slab's own count: a grain cut by the slab's face at its centre
+     * is half inside; one wholly inside whole */
+    sand_grains_free(&b);
+    rc = sand_grains_add(&b, (double[3]){0, 0, 0}, r06) | sand_grains_add(&b, (double[3]){0, 0, 5 * r06}, r06);
+    double phi = NAN;
+    rc |= sand_grains_filling_slab(&b, 2, 0, 10 * r06, 100 * r06 * r06, &phi);
+    double want = 1.5 * 4.0 / 3.0 * M_PI * pow(r06, 3) / (1000 * pow(r06, 3));
+    tap_ok(rc == 0 && fabs(phi - want) <= 1e-14 * want,
+           "slab filling factor: a grain at the face counts half, one inside whole (%.15g, want %.15g)", phi, want);
+    tap_ok(sand_grains_filling_slab(&b, 3, 0, 1, 1, &phi) == SAND_EINVAL &&
+               sand_grains_filling_slab(&b, 2, 1, 0, 1, &phi) == SAND_EINVAL,
+           "slab filling factor: a bad axis or an empty slab is refused (%s)", sand_errmsg());
+    sand_grains_free(&a);
+    sand_grains_free(&b);
+}
+
 int main(void)
 {
     sand_material_preset("silica", &silica);
@@ -467,5 +538,6 @@ int main(void)
     test_ccp_filling();
     test_paper_cake();
     test_rbd_filling();
+    test_rbd_periodic();
     return tap_done();
 }
