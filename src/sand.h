@@ -1243,6 +1243,11 @@ typedef struct sand_xyz_grain {
 } sand_xyz_grain;
 int sand_xyz_write(FILE *fp, const sand_output_info *info, double t, size_t n,
                    const sand_xyz_grain *g);
+/* The same in a periodic box (periodic: its axes' bits, length and origin
+ * on them): Lattice, Origin and pbc say so (OVITO, ASE); an open axis gets
+ * the grains' span and 2 r_max either side. periodic = 0: as above. */
+int sand_xyz_write_box(FILE *fp, const sand_output_info *info, double t, size_t n, const sand_xyz_grain *g,
+                       unsigned periodic, const double length[3], const double origin[3]);
 /* Read the first frame of an extended XYZ file: pos is required; id,
  * radius (else default_radius), velo, omega optional. *g is malloc'd. */
 int sand_xyz_read(const char *path, double default_radius, size_t *n,

@@ -468,7 +468,9 @@ static int run_frame(const sand_sim *sim, const sand_event *ev, void *ctx)
         memcpy(g[k].vel, q->v, sizeof q->v);
         memcpy(g[k].omega, q->w, sizeof q->w);
     }
-    int rc = sand_xyz_write(r->fp[RUN_FRAMES], &r->info, sand_sim_time(sim), n, g);
+    double L[3], O[3];
+    unsigned per = sand_sim_periodic(sim, L, O);
+    int rc = sand_xyz_write_box(r->fp[RUN_FRAMES], &r->info, sand_sim_time(sim), n, g, per, L, O);
     free(g);
     return rc ? -run_write_error(r, RUN_FRAMES) : 0;
 }

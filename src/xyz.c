@@ -24,9 +24,31 @@ static void xyz_quoted(FILE *fp, const char *s)
 int sand_xyz_write(FILE *fp, const sand_output_info *info, double t, size_t n,
                    const sand_xyz_grain *g)
 {
+    return sand_xyz_write_box(fp, info, t, n, g, 0, NULL, NULL);
+}
+
+int sand_xyz_write_box(FILE *fp, const sand_output_info *info, double t, size_t n, const sand_xyz_grain *g,
+                       unsigned periodic, const double length[3], const double origin[3])
+{
     fprintf(fp, "%zu\n", n);
-    fprintf(fp, "Properties=id:I:1:radius:R:1:pos:R:3:velo:R:3:omega:R:3 "
-                "Time=%.17g pbc=\"F F F\" units=\"cgs: cm cm/s rad/s s\" scene=", t);
+    fprintf(fp, "Properties=id:I:1:radius:R:1:pos:R:3:velo:R:3:omega:R:3 Time=%.17g ", t);
+    if (periodic) {
+        double L[3], O[3], rmax = 0;
+        for (size_t k = 0; k < n; k++) rmax = fmax(rmax, g[k].radius);
+        for (int a = 0; a < 3; a++) {
+            if (periodic >> a & 1) { L[a] = length[a]; O[a] = origin[a]; continue; }
+            double lo = INFINITY, hi = -INFINITY;
+            for (size_t k = 0; k < n; k++) { lo = fmin(lo, g[k].pos[a]); hi = fmax(hi, g[k].pos[a]); }
+            if (!(hi >= lo)) lo = hi = 0;
+            O[a] = lo - 2 * rmax;
+            L[a] = hi - lo + 4 * rmax;
+        }
+        fprintf(fp, "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"%.17g %.17g %.17g\" pbc=\"%c %c %c\"", L[0],
+                L[1], L[2], O[0], O[1], O[2], periodic & 1 ? 'T' : 'F', periodic & 2 ? 'T' : 'F',
+                periodic & 4 ? 'T' : 'F');
+    } else
+        fputs("pbc=\"F F F\"", fp);
+    fputs(" units=\"cgs: cm cm/s rad/s s\" scene=", fp);
     xyz_quoted(fp, info->scene);
     if (info->run) fprintf(fp, " run=\"%s\"", info->run);
     fprintf(fp, " seed=%" PRIu64 " version=", info->seed);

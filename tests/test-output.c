@@ -300,6 +300,29 @@ static void test_xyz(const char *dir)
     if (fp) fclose(fp);
     tap_ok(fr_ok && tf[0] == 0.0 && tf[1] == 2.5e-9,
            "sand_xyz_read_frame: both frames exact, Time= 0 and 2.5e-9, then the end (n = 0)");
+    /* A periodic box: Lattice, Origin and pbc in the header (x and y
+     * periodic; z open: the grains' span and 2 r_max either side), the
+     * frame read back the same. */
+    {
+        sand_file fb;
+        sand_file_open(&fb, dir, "box.xyz");
+        const double L[3] = {2e-3, 3e-3, 0}, O[3] = {-1e-3, 0, 0};
+        sand_xyz_write_box(fb.fp, &info, 1e-9, 3, g, 3, L, O);
+        sand_file_commit(&fb);
+        char pb[600], head[1024] = "", want[400];
+        snprintf(pb, sizeof pb, "%s/box.xyz", dir);
+        FILE *fq = fopen(pb, "r");
+        int ok = fq && fgets(head, sizeof head, fq) && fgets(head, sizeof head, fq);
+        if (fq) fclose(fq);
+        double zlo = g[0].pos[2] - 2 * g[2].radius, zl = g[2].pos[2] - g[0].pos[2] + 4 * g[2].radius;
+        snprintf(want, sizeof want, "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"%.17g %.17g %.17g\" pbc=\"T T F\"",
+                 L[0], L[1], zl, O[0], O[1], zlo);
+        rc = sand_xyz_read(pb, 0, &n, &q);
+        int back = rc == SAND_OK && n == 3;
+        for (size_t k = 0; back && k < n; k++) back = memcmp(&q[k], &g[k], sizeof g[k]) == 0;
+        if (rc == SAND_OK) free(q);
+        tap_ok(ok && strstr(head, want) && back, "extended XYZ in a periodic box: %s; read back exactly", want);
+    }
     char path2[600];
     snprintf(path2, sizeof path2, "%s/two.xyz", dir);
     fp = fopen(path2, "w");
@@ -446,7 +469,7 @@ int main(void)
         printf("Bail out! cannot create a temporary directory\n");
         return 1;
     }
-    tap_plan(5 + 3 + 2 + 5 + 4 + 1 + 2);
+    tap_plan(5 + 3 + 2 + 5 + 4 + 1 + 2 + 1);
     test_atomic(dir);
     test_targets(dir);
     test_header_escape(dir);
