@@ -157,10 +157,16 @@ static int window_end(sand_compress *c, const sand_sim *s)
     double phi_in = NAN;
     if (c->periodic) {
         /* no lateral edge: phi over the box's whole slab between the
-         * walls, no edge error, the cross-section the box's */
-        if (!(row.height > 0)) row.phi = NAN;
-        else if ((rc = sand_grains_filling_slab(&c->g, c->a, lo, hi, c->area0, &row.phi))) return rc;
-        row.phi_err = 0;
+         * walls, its error the difference from the slab a grain radius
+         * in from each wall (the rough faces' voids: PD08's error, the
+         * cylinder a radius narrower, turned to the edge this cake has);
+         * the cross-section the box's */
+        double r = c->r_grain;
+        if (!(row.height > 2 * r)) row.phi = phi_in = NAN;
+        else if ((rc = sand_grains_filling_slab(&c->g, c->a, lo, hi, c->area0, &row.phi)) ||
+                 (rc = sand_grains_filling_slab(&c->g, c->a, lo + r, hi - r, c->area0, &phi_in)))
+            return rc;
+        row.phi_err = fabs(row.phi - phi_in);
         row.area_ratio = 1;
         row.area_ratio_err = 0;
         return window_close(c, &row);

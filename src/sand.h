@@ -828,7 +828,8 @@ int sand_compress_attach(sand_sim *sim, const sand_compress_opts *o, sand_compre
 double sand_compress_area0(const sand_compress *c);   /* S [cm^2] */
 /* 1: the box repeats across the axis (a laterally infinite cake): S is
  * the box's cross-section, the filling factor the whole slab's between
- * the walls (no edge: its error 0), A/A0 = 1. */
+ * the walls (its error: the difference from the slab a grain radius in
+ * from each wall), A/A0 = 1. */
 int sand_compress_periodic(const sand_compress *c);
 void sand_compress_free(sand_compress *c);
 
