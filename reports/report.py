@@ -369,6 +369,14 @@ def fig_compression_studies(res, data_dir, outdir):
         kept = np.mean(runs["grains"][rs & (rv == v)])   # the variant names the grown count / 2
         band(axs[0], sel & (variant == v), "RBD cake between planes, ~%.0f grains kept, one strain rate" % kept,
              "C%d" % (2 + k), "--")
+    # the cake that repeats across the walls' axis: no edge to spread from
+    sel = study == "study-compress-periodic"
+    ps = np.array(runs["study"]) == "study-compress-periodic"
+    for k, v in enumerate(sorted(set(variant[sel]))):
+        kept = np.mean(runs["grains"][ps & (rv == v)])
+        L, H = v.split("-")
+        band(axs[0], sel & (variant == v), "RBD periodic across (no edge), L %s H %s um, ~%.0f grains"
+             % (L[1:], H[1:], kept), "C%d" % (6 + k), "-")
     axs[0].legend(fontsize=7, loc="upper left")
     axs[0].set_title("seeds, walls and cake size", fontsize=9)
     sel = study == "study-compress-speed"
@@ -411,6 +419,22 @@ def fig_size_profile(res, data_dir, outdir):
                     m.append(phi.mean())
                     e.append(phi.std(ddof=1) if len(phi) > 1 else 0.0)
             ax.errorbar(x, m, yerr=e, fmt="o-", ms=4, capsize=2, color=col, label=what)
+        # the cake without an edge (its whole slab), by its grains
+        ps = np.array(runs["study"]) == "study-compress-periodic"
+        col = {1e3: "phi_1kPa", 3e3: "phi_3kPa", 1e4: "phi_10kPa"}[P]
+        pv = sorted(set(np.array(runs["variant"])[ps]))
+        if pv:
+            x, m, e = [], [], []
+            for v in pv:
+                q = ps & (np.array(runs["variant"]) == v)
+                phi = runs[col][q]
+                phi = phi[np.isfinite(phi)]
+                if len(phi):
+                    x.append(np.mean(runs["grains"][q]))
+                    m.append(phi.mean())
+                    e.append(phi.std(ddof=1) if len(phi) > 1 else 0.0)
+            ax.errorbar(x, m, yerr=e, fmt="s", ms=5, capsize=2, color="C3",
+                        label="periodic across (no edge): " + ", ".join(pv))
         ax.axhline(lab(P), color="k", ls="--", label="laboratory fit (%s)" % status)
         ax.set_xscale("log")
         ax.set_xlabel("grains kept")

@@ -2,7 +2,9 @@
  * PD08 sect. 3.1 measured it: per window of N steps the highest force on
  * the moving wall over the cake's initial cross-section, the filling
  * factor in an inner cylinder whose height shrinks with the gap, and the
- * cake's cross-section against its initial one. */
+ * cake's cross-section against its initial one. A cake in a box periodic
+ * across the walls' axis has no edge: S the box's cross-section, phi the
+ * whole slab's between the walls. */
 #include "config.h"
 #include <math.h>
 #include <stdlib.h>

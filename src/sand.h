@@ -815,7 +815,7 @@ typedef struct sand_compress_opts {
     size_t moving, fixed;  /* wall indices */
     int axis;              /* 0, 1, 2 */
     size_t window;         /* steps per window (PD08: 10) */
-    double area0;          /* S [cm^2]; 0: the initial A (hull grown by a radius) */
+    double area0;          /* S [cm^2]; 0: the initial A (hull grown by a radius; periodic across: the box's) */
     double inner_radius;   /* [cm] (PD08: 6 um) */
     size_t start_contacts; /* the curve starts at this many wall contacts (PD08: 5) */
     double stop_pressure;  /* [Pa] stop the run once on the curve P reaches it; 0: never */

@@ -349,6 +349,94 @@ static int st_size_cut(val_ctx *c, val_row *r)
     return size_scaled(r, "study-compress-rbd-size-cut", "the cut's radius", VAL_PROFILE_NR);
 }
 
+/* The cake without an edge (cake-compress-periodic: RBD periodic along x
+ * and y between planes): the cylinder-cut cakes spread sideways and their
+ * phi(P) rises with size; this one cannot spread, and its two lengths are
+ * varied apart: the lateral period L at the height H, then H at that L,
+ * at the size study's strain rate (v = 5 cm/s H / 12.2 um). */
+enum { PER_NS = 4, PER_MAXS = 3 };
+static const struct { const char *name; double L, H; int seeds; } per_runs[PER_NS] = {
+    {"L12-H12", 12.2e-4, 12.2e-4, 3}, {"L12-H24", 12.2e-4, 24.4e-4, 2}, {"L24-H12", 24.4e-4, 12.2e-4, 2},
+    {"L24-H24", 24.4e-4, 24.4e-4, 1}};
+/* the doublings compared: the period at each height, the height at each period */
+static const int per_pairs[4][2] = {{0, 2}, {1, 3}, {0, 1}, {2, 3}};
+
+static int st_periodic(val_ctx *c, val_row *r)
+{
+    val_row_init(r, "study-compress-periodic", "RBD cake periodic across the walls' axis (no edge), 12.2 um: phi at "
+                 "1 kPa, mean over seeds, against the laboratory fit; its period and height doubled apart", "1");
+    const double side0 = 12.2e-4, v0 = 5.0;
+    double phi[PER_NS][VAL_COMPRESS_NP][PER_MAXS], mean[PER_NS][VAL_COMPRESS_NP], sd[PER_NS][VAL_COMPRESS_NP];
+    double err[PER_NS][VAL_COMPRESS_NP][PER_MAXS], emean[PER_NS][VAL_COMPRESS_NP], esd;
+    size_t grains[PER_NS] = {0};
+    for (int z = 0; z < PER_NS; z++) {
+        const double L = per_runs[z].L, H = per_runs[z].H;
+        val_scene vs;
+        val_scene_init(&vs, "cake-compress-periodic");
+        /* grown twice as high as cut, as the scene's: n ~ L^2 H */
+        val_scene_set(&vs, "geometry.n=%ld", lround(600 * (L / side0) * (L / side0) * (H / side0)));
+        val_scene_set(&vs, "geometry.side=%.6g", L);
+        val_scene_set(&vs, "box.length_x=%.6g", L);
+        val_scene_set(&vs, "box.length_y=%.6g", L);
+        val_scene_set(&vs, "geometry.cut_height=%.6g", H);
+        val_scene_set(&vs, "walls[1].speed=%.6g", v0 * H / side0);
+        val_scene_set(&vs, "time.duration=%.6g", 1.5 * 0.8 * side0 / v0);   /* the size study's */
+        for (int s = 0; s < per_runs[z].seeds; s++) {
+            val_compress m;
+            if (study_run(c, "study-compress-periodic", per_runs[z].name, s + 1, &vs, &m, NULL)) {
+                r->status = VAL_FAIL;
+                val_note(r, "%s, seed %d: %s", per_runs[z].name, s + 1, m.rc ? m.msg : sand_errmsg());
+                return 0;
+            }
+            for (int q = 0; q < VAL_COMPRESS_NP; q++) {
+                phi[z][q][s] = m.phi[q];
+                err[z][q][s] = m.err[q];
+            }
+            grains[z] += m.grains;
+        }
+        for (int q = 0; q < VAL_COMPRESS_NP; q++) {
+            val_mean_sd(phi[z][q], per_runs[z].seeds, &mean[z][q], &sd[z][q]);
+            val_mean_sd(err[z][q], per_runs[z].seeds, &emean[z][q], &esd);
+        }
+        val_note(r, "%s (~%zu grains, %d seed%s): %.3f %.3f %.3f %.3f at 0.3, 1, 3, 10 kPa (sd %.2g %.2g %.2g %.2g; "
+                 "the faces' error %.2g %.2g %.2g %.2g)",
+                 per_runs[z].name, grains[z] / (size_t)per_runs[z].seeds, per_runs[z].seeds,
+                 per_runs[z].seeds > 1 ? "s" : "", mean[z][0], mean[z][1], mean[z][2], mean[z][3], sd[z][0],
+                 sd[z][1], sd[z][2], sd[z][3], emean[z][0], emean[z][1], emean[z][2], emean[z][3]);
+    }
+    /* each doubling's largest change at 1-10 kPa over the smallest's seed sd */
+    for (int k = 0; k < 4; k++) {
+        int a = per_pairs[k][0], b = per_pairs[k][1];
+        double worst = 0;
+        for (int q = 1; q < VAL_COMPRESS_NP; q++) worst = fmax(worst, fabs(mean[b][q] - mean[a][q]) / sd[0][q]);
+        val_note(r, "%s -> %s: the largest change at 1-10 kPa %.2g seed sd", per_runs[a].name, per_runs[b].name,
+                 worst);
+    }
+    if (size_st.done) {
+        int last = SIZE_NS - 1, ns = size_runs[last].seeds;
+        double m1, s1, m10, s10;
+        val_mean_sd(size_st.phi[last][0][1], ns, &m1, &s1);
+        val_mean_sd(size_st.phi[last][0][3], ns, &m10, &s10);
+        val_note(r, "the largest cylinder-cut cake (~%zu grains): %.3f at 1 kPa, %.3f at 10 kPa",
+                 size_st.grains[last] / (size_t)ns, m1, m10);
+    }
+    r->simulated = mean[0][1];
+    r->tol = sd[0][1];
+    snprintf(r->tol_source, sizeof r->tol_source, "the tolerance column holds the seed-to-seed sd (not a check)");
+    val_lab lab;
+    if (val_lab_load("unidirectional", &lab) == SAND_OK) {
+        r->paper = val_lab_phi(&lab, 1e3);
+        r->paper_tol = lab.err;
+        snprintf(r->paper_tol_source, sizeof r->paper_tol_source, "laboratory fit at 1 kPa (%s), its cake's phi0 +- "
+                 "%.2g; the laboratory's sides were free (its cake spread x1.6), this cake's cannot", lab.status,
+                 lab.err);
+        val_check_paper(r, "mean over seeds", r->simulated);
+        val_note(r, "the laboratory fit: %.3f %.3f %.3f %.3f at 0.3, 1, 3, 10 kPa", val_lab_phi(&lab, 300),
+                 val_lab_phi(&lab, 1e3), val_lab_phi(&lab, 3e3), val_lab_phi(&lab, 1e4));
+    }
+    return 0;
+}
+
 /* The model's parameters: how much phi(P) moves with each. */
 static int st_model(val_ctx *c, val_row *r)
 {
@@ -382,6 +470,7 @@ const val_case val_studies_compress[] = {
     {"study-compress-rbd-size", 0, st_size},
     {"study-compress-rbd-size-half", 0, st_size_half},
     {"study-compress-rbd-size-cut", 0, st_size_cut},
+    {"study-compress-periodic", 0, st_periodic},
     {"study-compress-model", 0, st_model},
     {NULL, 0, NULL},
 };
