@@ -354,12 +354,12 @@ static int st_size_cut(val_ctx *c, val_row *r)
  * phi(P) rises with size; this one cannot spread, and its two lengths are
  * varied apart: the lateral period L at the height H, then H at that L,
  * at the size study's strain rate (v = 5 cm/s H / 12.2 um). */
-enum { PER_NS = 4, PER_MAXS = 3 };
+enum { PER_NS = 5, PER_MAXS = 3, PER_PAIRS = 5 };
 static const struct { const char *name; double L, H; int seeds; } per_runs[PER_NS] = {
-    {"L12-H12", 12.2e-4, 12.2e-4, 3}, {"L12-H24", 12.2e-4, 24.4e-4, 2}, {"L24-H12", 24.4e-4, 12.2e-4, 2},
-    {"L24-H24", 24.4e-4, 24.4e-4, 1}};
+    {"L12-H12", 12.2e-4, 12.2e-4, 3}, {"L12-H24", 12.2e-4, 24.4e-4, 2}, {"L12-H48", 12.2e-4, 48.8e-4, 2},
+    {"L24-H12", 24.4e-4, 12.2e-4, 2}, {"L24-H24", 24.4e-4, 24.4e-4, 1}};
 /* the doublings compared: the period at each height, the height at each period */
-static const int per_pairs[4][2] = {{0, 2}, {1, 3}, {0, 1}, {2, 3}};
+static const int per_pairs[PER_PAIRS][2] = {{0, 3}, {1, 4}, {0, 1}, {1, 2}, {3, 4}};
 
 static int st_periodic(val_ctx *c, val_row *r)
 {
@@ -398,26 +398,25 @@ static int st_periodic(val_ctx *c, val_row *r)
             val_mean_sd(phi[z][q], per_runs[z].seeds, &mean[z][q], &sd[z][q]);
             val_mean_sd(err[z][q], per_runs[z].seeds, &emean[z][q], &esd);
         }
-        val_note(r, "%s (~%zu grains, %d seed%s): %.3f %.3f %.3f %.3f at 0.3, 1, 3, 10 kPa (sd %.2g %.2g %.2g %.2g; "
-                 "the faces' error %.2g %.2g %.2g %.2g)",
-                 per_runs[z].name, grains[z] / (size_t)per_runs[z].seeds, per_runs[z].seeds,
-                 per_runs[z].seeds > 1 ? "s" : "", mean[z][0], mean[z][1], mean[z][2], mean[z][3], sd[z][0],
-                 sd[z][1], sd[z][2], sd[z][3], emean[z][0], emean[z][1], emean[z][2], emean[z][3]);
+        if (z == 0) val_note(r, "phi at 0.3, 1, 3, 10 kPa (seed sd; the faces' error at 1, 10 kPa):");
+        val_note(r, "%s ~%zu grains x%d %.3f %.3f %.3f %.3f (%.1g %.1g %.1g %.1g; %.2f %.2f)", per_runs[z].name,
+                 grains[z] / (size_t)per_runs[z].seeds, per_runs[z].seeds, mean[z][0], mean[z][1], mean[z][2],
+                 mean[z][3], sd[z][0], sd[z][1], sd[z][2], sd[z][3], emean[z][1], emean[z][3]);
     }
     /* each doubling's largest change at 1-10 kPa over the smallest's seed sd */
-    for (int k = 0; k < 4; k++) {
+    val_note(r, "the largest change at 1-10 kPa over the seed sd:");
+    for (int k = 0; k < PER_PAIRS; k++) {
         int a = per_pairs[k][0], b = per_pairs[k][1];
         double worst = 0;
         for (int q = 1; q < VAL_COMPRESS_NP; q++) worst = fmax(worst, fabs(mean[b][q] - mean[a][q]) / sd[0][q]);
-        val_note(r, "%s -> %s: the largest change at 1-10 kPa %.2g seed sd", per_runs[a].name, per_runs[b].name,
-                 worst);
+        val_note(r, "%s->%s %.2g", per_runs[a].name, per_runs[b].name, worst);
     }
     if (size_st.done) {
         int last = SIZE_NS - 1, ns = size_runs[last].seeds;
         double m1, s1, m10, s10;
         val_mean_sd(size_st.phi[last][0][1], ns, &m1, &s1);
         val_mean_sd(size_st.phi[last][0][3], ns, &m10, &s10);
-        val_note(r, "the largest cylinder-cut cake (~%zu grains): %.3f at 1 kPa, %.3f at 10 kPa",
+        val_note(r, "the largest cylinder-cut cake (~%zu grains): %.3f, %.3f at 1, 10 kPa",
                  size_st.grains[last] / (size_t)ns, m1, m10);
     }
     r->simulated = mean[0][1];
@@ -431,7 +430,7 @@ static int st_periodic(val_ctx *c, val_row *r)
                  "%.2g; the laboratory's sides were free (its cake spread x1.6), this cake's cannot", lab.status,
                  lab.err);
         val_check_paper(r, "mean over seeds", r->simulated);
-        val_note(r, "the laboratory fit: %.3f %.3f %.3f %.3f at 0.3, 1, 3, 10 kPa", val_lab_phi(&lab, 300),
+        val_note(r, "the laboratory fit %.3f %.3f %.3f %.3f", val_lab_phi(&lab, 300),
                  val_lab_phi(&lab, 1e3), val_lab_phi(&lab, 3e3), val_lab_phi(&lab, 1e4));
     }
     return 0;

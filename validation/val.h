@@ -28,7 +28,7 @@ typedef struct val_row {
     double paper_tol;         /* absolute tolerance on the paper value, row unit */
     char paper_tol_source[256];
     val_status status;
-    char note[512];           /* what failed, or the finding */
+    char note[1024];          /* what failed, or the finding */
     double cpu;               /* CPU seconds */
 } val_row;
 
