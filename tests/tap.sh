@@ -23,3 +23,19 @@ wait_for() {
         i=$((i + 1))
     done
 }
+# Wait (at most 20 s) until process $1 catches signal number $2 (Linux:
+# /proc/PID/status, SigCgt; elsewhere 0.3 s): a signal sent sooner, while
+# a loaded machine still starts the program, kills it unhandled.
+wait_caught() {
+    if [ -r "/proc/$1/status" ]; then
+        i=0
+        while kill -0 "$1" 2>/dev/null && [ $i -lt 400 ]; do
+            m=$(sed -n 's/^SigCgt:[[:space:]]*//p' "/proc/$1/status" 2>/dev/null)
+            [ -n "$m" ] && [ $(( (0x$m >> ($2 - 1)) & 1 )) -eq 1 ] && return 0
+            sleep 0.05
+            i=$((i + 1))
+        done
+    else
+        sleep 0.3
+    fi
+}

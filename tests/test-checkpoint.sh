@@ -58,6 +58,7 @@ kill -INT $pid 2>/dev/null
 wait $pid; rc1=$?
 "$SAND" run --resume "$TMP/C" --quiet >/dev/null 2>"$TMP/e2" &
 pid=$!
+wait_caught $pid 15
 sleep 0.3
 kill -TERM $pid 2>/dev/null
 wait $pid; rc2=$?

@@ -103,6 +103,7 @@ check "SIGKILL leaves its partial files apart in .sand-partial ($left); the next
 "$SAND" run cake-compress --set geometry.n=200000 --set geometry.cut_diameter=0 --set geometry.cut_height=0 --out "$TMP/pca" --quiet \
     >/dev/null 2>"$TMP/e" &
 pid=$!
+wait_caught $pid 2
 sleep 1
 kill -INT $pid 2>/dev/null
 wait $pid; rc=$?
@@ -113,6 +114,7 @@ awk 'BEGIN { n = 3000000; print n; print "Properties=pos:R:3"; for (i = 0; i < n
 printf 'name = "long"; geometry = { kind = "file"; path = "long.xyz"; radius = 6e-5; }; time = { duration = 1e-8; };\n' >"$TMP/long.cfg"
 "$SAND" run "$TMP/long.cfg" --out "$TMP/long-out" --quiet >/dev/null 2>"$TMP/e" &
 pid=$!
+wait_caught $pid 15
 sleep 0.5
 kill -TERM $pid 2>/dev/null
 wait $pid; rc=$?
