@@ -398,13 +398,14 @@ static int st_periodic(val_ctx *c, val_row *r)
             val_mean_sd(phi[z][q], per_runs[z].seeds, &mean[z][q], &sd[z][q]);
             val_mean_sd(err[z][q], per_runs[z].seeds, &emean[z][q], &esd);
         }
-        if (z == 0) val_note(r, "phi at 0.3, 1, 3, 10 kPa (seed sd; the faces' error at 1, 10 kPa):");
+        if (z == 0) val_note(r, "phi at 0.3, 1, 3, 10 kPa by period L and height H in um (seed sd; the faces' error "
+                             "at 1, 10 kPa)");
         val_note(r, "%s ~%zu grains x%d %.3f %.3f %.3f %.3f (%.1g %.1g %.1g %.1g; %.2f %.2f)", per_runs[z].name,
                  grains[z] / (size_t)per_runs[z].seeds, per_runs[z].seeds, mean[z][0], mean[z][1], mean[z][2],
                  mean[z][3], sd[z][0], sd[z][1], sd[z][2], sd[z][3], emean[z][1], emean[z][3]);
     }
     /* each doubling's largest change at 1-10 kPa over the smallest's seed sd */
-    val_note(r, "the largest change at 1-10 kPa over the seed sd:");
+    val_note(r, "each doubling's largest change at 1-10 kPa over L12-H12's seed sd");
     for (int k = 0; k < PER_PAIRS; k++) {
         int a = per_pairs[k][0], b = per_pairs[k][1];
         double worst = 0;
