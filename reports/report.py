@@ -338,7 +338,7 @@ def fig_compression_studies(res, data_dir, outdir):
         ax.set_xlim(10, 1e5)
         ax.grid(True, which="both", alpha=0.3)
         ax.set_xlabel("pressure [Pa]")
-    axs[0].set_ylabel("filling factor (inner cylinder)")
+    axs[0].set_ylabel("filling factor (inner cylinder; periodic: the slab)")
     study, variant = np.array(t["study"]), np.array(t["variant"])
     P, phi = t["pressure_Pa"], t["filling_factor"]
 
@@ -434,15 +434,19 @@ def fig_size_profile(res, data_dir, outdir):
                     m.append(phi.mean())
                     e.append(phi.std(ddof=1) if len(phi) > 1 else 0.0)
             ax.errorbar(x, m, yerr=e, fmt="s", ms=5, capsize=2, color="C3",
-                        label="periodic across (no edge): " + ", ".join(pv))
+                        label="periodic across (no edge; L, H: period, height in um)")
+            for xx, mm, v in zip(x, m, pv):
+                ax.annotate(v.replace("-", " "), (xx, mm), textcoords="offset points", xytext=(4, -3),
+                            fontsize=6, color="C3")
         ax.axhline(lab(P), color="k", ls="--", label="laboratory fit (%s)" % status)
         ax.set_xscale("log")
         ax.set_xlabel("grains kept")
         ax.set_title("%g kPa" % (P / 1e3), fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
     axs[0].set_ylabel("phi in the cylinder (mean +- sd, seeds)")
-    axs[0].legend(fontsize=7)
-    fig.tight_layout()
+    h, l = axs[0].get_legend_handles_labels()
+    fig.legend(h, l, fontsize=7, loc="lower center", ncol=3)
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
     return png(fig, outdir, "compression_size_profile")
 
 
