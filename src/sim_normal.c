@@ -69,7 +69,7 @@ static double jkr_radius_warm(const sand_pair *p, double delta, double *y_io)
 
 /* The Newton steps of jkr_radius_warm in four lanes (a lane that has
  * ended keeps its y; done: ended by the test, not by a fall-back). */
-static void lanes_scalar(double y[4], const double w[4], int live[4], int done[4])
+static inline void lanes_scalar(double y[4], const double w[4], int live[4], int done[4])
 {
     int any = live[0] | live[1] | live[2] | live[3];
     for (int it = 0; it < JKR_ITER && any; it++) {
@@ -90,7 +90,7 @@ static void lanes_scalar(double y[4], const double w[4], int live[4], int done[4
 /* The same, two lanes a register: jkr_step's and the test's operations,
  * each correctly rounded as the scalar one is, on half the instructions
  * (the roots were a fifth of a dense aggregate's step). */
-static void lanes_sse2(double y[4], const double w[4], const int live[4], int done[4])
+static inline void lanes_sse2(double y[4], const double w[4], const int live[4], int done[4])
 {
     const __m128d four = _mm_set1_pd(4.0), c23 = _mm_set1_pd(2.0 / 3.0), half = _mm_set1_pd(0.5),
                   tol = _mm_set1_pd(JKR_TOL), absmask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
@@ -128,7 +128,7 @@ static void lanes_sse2(double y[4], const double w[4], const int live[4], int do
 /* jkr_radius_warm's search for up to four contacts at once, each lane
  * taking the steps it would take alone; a lane whose search would fall
  * back is left to it (y = 0). */
-void sand_jkr_roots_lanes(const sand_sim *sim, sim_pre *pre, size_t k, size_t m, int scalar)
+static inline void roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m, int scalar)
 {
     double y[4] = {1, 1, 1, 1}, w[4] = {0};
     int live[4] = {0}, done[4] = {0};
@@ -151,9 +151,12 @@ void sand_jkr_roots_lanes(const sand_sim *sim, sim_pre *pre, size_t k, size_t m,
         if (done[l]) pre[k + l].y = y[l];
 }
 
-void sand_jkr_roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m)
+/* The engine's: the lanes chosen at compile time. */
+void sand_jkr_roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m) { roots(sim, pre, k, m, 0); }
+
+void sand_jkr_roots_lanes(const sand_sim *sim, sim_pre *pre, size_t k, size_t m, int scalar)
 {
-    sand_jkr_roots_lanes(sim, pre, k, m, 0);
+    roots(sim, pre, k, m, scalar);
 }
 
 /* F(a) of PD08 eq. 13: F = 4 F_c ((a/a0)^3 - (a/a0)^(3/2)) = 4 F_c y^3 (y^3 - 1),
