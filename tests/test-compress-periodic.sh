@@ -11,7 +11,7 @@
 set -u
 NAME=compress-periodic
 . "${top_srcdir:-.}/tests/tap.sh"
-echo "1..6"
+echo "1..7"
 O="$TMP/p"
 "$SAND" run cake-compress-periodic --set time.duration=3e-6 --out "$O" --quiet >/dev/null 2>"$TMP/e"; rc=$?
 check "cake-compress-periodic runs (exit $rc: $(head -c 100 "$TMP/e"))" test "$rc" -eq 0
@@ -46,4 +46,8 @@ check "a box not the deposit's square: exit $rc, the field named ($(head -c 160 
 "$SAND" run cake-compress-rbd --set geometry.cut_diameter=0 --out "$TMP/bad2" --quiet >/dev/null 2>"$TMP/e"; rc=$?
 check "a slab cut (cut_height alone) without a periodic box: exit $rc, the field named ($(head -c 160 "$TMP/e"))" \
     sh -c "test $rc -ne 0 && grep -q \"field 'geometry.cut_diameter'\" '$TMP/e' && grep -q 'only in a box periodic along x and y' '$TMP/e'"
+printf 'geometry = { kind = "pca"; n = 50; radius = 6e-5; cut_height = 5e-4; };\nbox = { periodic = [ "x", "y" ]; fit = true; };\ntime = { duration = 1e-8; };\n' >"$TMP/fit.cfg"
+"$SAND" run "$TMP/fit.cfg" --out "$TMP/bad3" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+check "a slab cut in a fitted box: exit $rc, the field named ($(head -c 160 "$TMP/e"))" \
+    sh -c "test $rc -eq 2 && grep -q \"field 'box.fit'\" '$TMP/e'"
 test "$failed" -eq 0
