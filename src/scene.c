@@ -559,6 +559,9 @@ static int resolve_box(reader *r, sand_scene *sc)
     if (G->cut_height > 0 && !(G->cut_diameter > 0) && !across)
         return bad_field(r, "geometry.cut_diameter", "expected cut_diameter and cut_height both > 0 (a cut) or both "
                          "0 (none); cut_height alone (a slab) only in a box periodic along x and y");
+    if (G->cut_diameter > 0 && across)
+        return bad_field(r, "geometry.cut_diameter", "a cylinder cut in a box periodic along x and y would not fill "
+                         "the box the compression measures as the cake: expected 0, and cut_height alone (a slab)");
     if (G->cut_height > 0 && !(G->cut_diameter > 0) && sc->box.fit)
         return bad_field(r, "box.fit", "a slab cut (cut_height alone) spans the box's lengths, which box.fit takes "
                          "from the grains after the cut: give box.length_x and box.length_y instead");

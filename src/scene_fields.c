@@ -196,7 +196,8 @@ const scene_field sand_scene_fields[] = {
     {.path = "geometry.rotate", .type = SF_BOOL, AT(int, geometry.rotate), .kinds = KIND(CCP), .def = 0,
      .doc = "turn the block by a random rotation (seed)"},
     {.path = "geometry.cut_diameter", .type = SF_DOUBLE, AT(double, geometry.cut_diameter), .unit = "cm",
-     .lo = 0, .hi = 10, .kinds = AGGREGATES, .def = 0, .doc = "diameter of the cylinder cut, 0: none (a box periodic along x and y: a slab of cut_height)"},
+     .lo = 0, .hi = 10, .kinds = AGGREGATES, .def = 0,
+     .doc = "diameter of the cylinder cut, 0: none (a box periodic along x and y: a slab of cut_height)"},
     {.path = "geometry.cut_height", .type = SF_DOUBLE, AT(double, geometry.cut_height), .unit = "cm", .lo = 0,
      .hi = 10, .kinds = AGGREGATES, .def = 0, .doc = "height of the cylinder (or slab) cut, 0: none"},
 

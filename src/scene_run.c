@@ -534,8 +534,9 @@ static int run_compress_header(scene_run *r, const sand_compress_opts *o)
                  "(moving) outwards in the window, force_mean its mean, force_fixed_mean the mean on wall %zu "
                  "(fixed); pressure = force / S, S = %.6g cm^2 (the box's cross-section); height = the gap between "
                  "the planes; filling_factor = the grains' volume between them (partial grains in part) over S "
-                 "height, its error the difference from the slab a grain radius in from each plane; on_curve = 1 from the window in which wall %zu first had %zu "
-                 "contacts; area_ratio = 1 (the box's cross-section does not change)",
+                 "height, its error the difference from the slab a grain radius in from each plane; on_curve = 1 "
+                 "from the window in which wall %zu first had %zu contacts; area_ratio = 1 (the box's "
+                 "cross-section does not change)",
                  o->window, o->moving, o->fixed, sand_compress_area0(r->comp), o->moving, o->start_contacts);
     else
         snprintf(what, sizeof what,

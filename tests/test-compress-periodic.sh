@@ -7,11 +7,12 @@
 # over S times the gap, counted from the first frame (10 steps earlier:
 # the grains move < 1e-8 cm, and the planes' contact lenses are < 1e-5 of
 # a grain: phi to 1e-4); and the scene's own rules refuse a box that is
-# not the deposit's square, and a slab without a periodic box.
+# not the deposit's square, a slab without a periodic box, a cylinder in
+# one, and a slab in a fitted box.
 set -u
 NAME=compress-periodic
 . "${top_srcdir:-.}/tests/tap.sh"
-echo "1..7"
+echo "1..8"
 O="$TMP/p"
 "$SAND" run cake-compress-periodic --set time.duration=3e-6 --out "$O" --quiet >/dev/null 2>"$TMP/e"; rc=$?
 check "cake-compress-periodic runs (exit $rc: $(head -c 100 "$TMP/e"))" test "$rc" -eq 0
@@ -46,6 +47,9 @@ check "a box not the deposit's square: exit $rc, the field named ($(head -c 160 
 "$SAND" run cake-compress-rbd --set geometry.cut_diameter=0 --out "$TMP/bad2" --quiet >/dev/null 2>"$TMP/e"; rc=$?
 check "a slab cut (cut_height alone) without a periodic box: exit $rc, the field named ($(head -c 160 "$TMP/e"))" \
     sh -c "test $rc -ne 0 && grep -q \"field 'geometry.cut_diameter'\" '$TMP/e' && grep -q 'only in a box periodic along x and y' '$TMP/e'"
+"$SAND" run cake-compress-periodic --set geometry.cut_diameter=6e-4 --out "$TMP/bad4" --quiet >/dev/null 2>"$TMP/e"; rc=$?
+check "a cylinder cut in a box periodic along x and y: exit $rc, the field named ($(head -c 160 "$TMP/e"))" \
+    sh -c "test $rc -eq 2 && grep -q \"field 'geometry.cut_diameter'\" '$TMP/e' && grep -q 'would not fill' '$TMP/e'"
 printf 'geometry = { kind = "pca"; n = 50; radius = 6e-5; cut_height = 5e-4; };\nbox = { periodic = [ "x", "y" ]; fit = true; };\ntime = { duration = 1e-8; };\n' >"$TMP/fit.cfg"
 "$SAND" run "$TMP/fit.cfg" --out "$TMP/bad3" --quiet >/dev/null 2>"$TMP/e"; rc=$?
 check "a slab cut in a fitted box: exit $rc, the field named ($(head -c 160 "$TMP/e"))" \

@@ -360,11 +360,12 @@ static const struct { const char *name; double L, H; int seeds; } per_runs[PER_N
     {"L24-H12", 24.4e-4, 12.2e-4, 2}, {"L24-H24", 24.4e-4, 24.4e-4, 1}};
 /* the doublings compared: the period at each height, the height at each period */
 static const int per_pairs[PER_PAIRS][2] = {{0, 3}, {1, 4}, {0, 1}, {1, 2}, {3, 4}};
+#define PER_TALL 2   /* L12-H48: the tallest, the row's value (the height is what phi depends on) */
 
 static int st_periodic(val_ctx *c, val_row *r)
 {
-    val_row_init(r, "study-compress-periodic", "RBD cake periodic across the walls' axis (no edge), 12.2 um: phi at "
-                 "1 kPa, mean over seeds, against the laboratory fit; its period and height doubled apart", "1");
+    val_row_init(r, "study-compress-periodic", "periodic RBD cake (no edge), period 12.2 um, 48.8 um high (the "
+                 "tallest): phi at 1 kPa, seed mean, vs the lab fit", "1");
     const double side0 = 12.2e-4, v0 = 5.0;
     double phi[PER_NS][VAL_COMPRESS_NP][PER_MAXS], mean[PER_NS][VAL_COMPRESS_NP], sd[PER_NS][VAL_COMPRESS_NP];
     double err[PER_NS][VAL_COMPRESS_NP][PER_MAXS], emean[PER_NS][VAL_COMPRESS_NP], esd;
@@ -420,8 +421,8 @@ static int st_periodic(val_ctx *c, val_row *r)
         val_note(r, "the largest cylinder-cut cake (~%zu grains): %.3f, %.3f at 1, 10 kPa",
                  size_st.grains[last] / (size_t)ns, m1, m10);
     }
-    r->simulated = mean[0][1];
-    r->tol = sd[0][1];
+    r->simulated = mean[PER_TALL][1];
+    r->tol = sd[PER_TALL][1];
     snprintf(r->tol_source, sizeof r->tol_source, "the tolerance column holds the seed-to-seed sd (not a check)");
     val_lab lab;
     if (val_lab_load("unidirectional", &lab) == SAND_OK) {
