@@ -419,12 +419,12 @@ static inline double moved2(const sand_sim *sim, size_t i)
     return d0 * d0 + d1 * d1 + d2 * d2;
 }
 
-int sand_cells_update(sand_sim *sim)
+int sand_cells_update(sand_sim *sim, double worst)
 {
     /* Rebuild when the largest displacement since the build exceeds skin/2;
      * in a shrinking box, the displacement plus the box's change, since a
      * pair's image moves by the change (|m| <= 1 box lengths apart). */
-    double lim = 0.25 * sim->skin * sim->skin, worst = 0;
+    double lim = 0.25 * sim->skin * sim->skin;
     if (sim->box_rate > 0) {
         double dL = 0;
         for (int k = 0; k < 3; k++) dL = fmax(dL, fabs(sim->box_L_built[k] - sim->box_L[k]));
@@ -432,20 +432,23 @@ int sand_cells_update(sand_sim *sim)
         lim = (0.5 * sim->skin - dL) * (0.5 * sim->skin - dL);
     }
     size_t n = sim->n;
-    /* SIM_FOR has no reduction: the same loop twice, a region only when
-     * it has two threads (sim_internal.h) */
-    if (sim_parallel(sim, n)) {
+    if (worst < 0) {
+        /* SIM_FOR has no reduction: the same loop twice, a region only
+         * when it has two threads (sim_internal.h) */
+        worst = 0;
+        if (sim_parallel(sim, n)) {
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(sim_threads(sim)) reduction(max : worst)
 #endif
-        for (size_t i = 0; i < n; i++) {
-            double d = moved2(sim, i);
-            if (d > worst) worst = d;   /* not fmax: a libm call here */
-        }
-    } else {
-        for (size_t i = 0; i < n; i++) {
-            double d = moved2(sim, i);
-            if (d > worst) worst = d;
+            for (size_t i = 0; i < n; i++) {
+                double d = moved2(sim, i);
+                if (d > worst) worst = d;   /* not fmax: a libm call here */
+            }
+        } else {
+            for (size_t i = 0; i < n; i++) {
+                double d = moved2(sim, i);
+                if (d > worst) worst = d;
+            }
         }
     }
     for (size_t w = 0; w < sim->nw; w++) {

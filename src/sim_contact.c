@@ -132,13 +132,17 @@ static int gather_lists(sand_sim *sim)
 
 /* The contacts' forces on the bodies: f on j, -f on i, and the torques;
  * each grain's sum in the contacts' order (in parallel over grains), each
- * wall's in the order of its contacts. */
+ * wall's in the order of its contacts; then each grain kicked by
+ * sim->gather_kick if it asks (one pass over the grains fewer). */
 static int forces_gather(sand_sim *sim)
 {
     if (!sim->gc_valid && gather_lists(sim)) return SAND_ENOMEM;
     size_t n = sim->n;
     const sim_ceval *ce = sim->ce;
     const size_t *start = sim->gc_start, *gk = sim->gc_k;
+    double a_t[SAND_MAX_TYPES], b_t[SAND_MAX_TYPES];
+    int kick = sim->gather_kick > 0;
+    if (kick) sim_kick_factors(sim, sim->gather_kick, a_t, b_t);
     SIM_FOR(sim, n, i, {
         sand_grain *g = &sim->g[i];
         for (size_t q = start[i]; q < start[i + 1]; q++) {
@@ -149,7 +153,9 @@ static int forces_gather(sand_sim *sim)
                 for (int k = 0; k < 3; k++) { g->f[k] -= e->f[k]; g->t[k] += e->ti[k]; }
             }
         }
+        if (kick) sim_kick_grain(g, a_t, b_t);
     });
+    sim->kicked = kick;
     for (size_t q = 0; q < sim->nwc; q++) wall_apply(sim, &sim->c[sim->wc_k[q]], &ce[sim->wc_k[q]]);
     return SAND_OK;
 }

@@ -11,31 +11,25 @@
 #include "sim_channel.h"
 #include "util_vec3.h"
 
-static void kick(sand_sim *sim, double h)
+/* A driven wall: the applied force and the grains' push on it, along
+ * its axis (a piston), by the same rule as the grains. */
+static void kick_walls(sand_sim *sim, double h)
 {
-    /* grains of one type share mass and inertia: 1/m, 1/I per type */
-    double a_t[SAND_MAX_TYPES], b_t[SAND_MAX_TYPES];
-    for (int t = 0; t < sim->ntypes; t++) {
-        a_t[t] = h * sim->type_inv_m[t];
-        b_t[t] = h * sim->type_inv_I[t];
-    }
-    size_t n = sim->n;
-    SIM_FOR(sim, n, i, {
-        sand_grain *g = &sim->g[i];
-        double a = a_t[g->type], b = b_t[g->type];
-        for (int k = 0; k < 3; k++) {
-            g->v[k] += a * g->f[k];
-            g->w[k] += b * g->t[k];
-        }
-    });
-    /* A driven wall: the applied force and the grains' push on it, along
-     * its axis (a piston), by the same rule as the grains. */
     for (size_t w = 0; w < sim->nw; w++) {
         sand_wall *wl = &sim->w[w];
         if (!(wl->mass > 0)) continue;
         double F = wl->force + wl->f[0] * wl->axis[0] + wl->f[1] * wl->axis[1] + wl->f[2] * wl->axis[2];
         for (int k = 0; k < 3; k++) wl->v[k] += h * F / wl->mass * wl->axis[k];
     }
+}
+
+static void kick(sand_sim *sim, double h)
+{
+    double a_t[SAND_MAX_TYPES], b_t[SAND_MAX_TYPES];
+    sim_kick_factors(sim, h, a_t, b_t);
+    size_t n = sim->n;
+    SIM_FOR(sim, n, i, { sim_kick_grain(&sim->g[i], a_t, b_t); });
+    kick_walls(sim, h);
 }
 
 /* The shrinking box over one drift: each periodic axis L' = L exp(-rate dt)
@@ -65,18 +59,54 @@ static void box_remap(sand_sim *sim, double dt)
     });
 }
 
-static void drift(sand_sim *sim, double dt)
+/* Grain i kicked by h (a_t, b_t), then drifted by dt: moved, its turn
+ * over the drift as a matrix (A: contact pointers turn with their grain,
+ * W07), its force and torque cleared for the evaluation that follows;
+ * returns the square of its displacement since the neighbour build. */
+static inline double kick_drift_grain(sand_sim *sim, size_t i, const double *a_t, const double *b_t,
+                                      double dt, double (*A)[9])
 {
+    sand_grain *g = &sim->g[i];
+    sim_kick_grain(g, a_t, b_t);
+    for (int k = 0; k < 3; k++) g->x[k] += dt * g->v[k];
+    if (A) sand_rotation(A[i], g->w, dt);
+    memset(g->f, 0, sizeof g->f);
+    memset(g->t, 0, sizeof g->t);
+    const double *b = sim->x_built[i];
+    double d0 = g->x[0] - b[0], d1 = g->x[1] - b[1], d2 = g->x[2] - b[2];
+    return d0 * d0 + d1 * d1 + d2 * d2;
+}
+
+/* The kick of h and the drift of dt: the same operations as a kick, then
+ * a drift, on the same values, in one pass over the grains (each pass is
+ * the whole grain array through the cache; at 20,000 grains on two
+ * threads the four passes, these two, the forces' clearing and the
+ * neighbour test, were 14 % of a step). Returns the largest squared
+ * displacement of a grain since the neighbour build (sand_cells_update),
+ * or -1 where the box's remap moves them after. */
+static double kick_drift(sand_sim *sim, double h, double dt)
+{
+    double a_t[SAND_MAX_TYPES], b_t[SAND_MAX_TYPES];
+    sim_kick_factors(sim, h, a_t, b_t);
     size_t n = sim->n;
-    /* Contact pointers turn with their grain (W07); walls do not turn.
-     * Each grain's turn as a matrix once per grain (sand_rotation), in the
-     * loop that moves it: one parallel region fewer a step. */
     double (*A)[9] = (sim->state & SIM_STATE_POINTERS) ? sim->rot : NULL;
-    SIM_FOR(sim, n, i, {
-        sand_grain *g = &sim->g[i];
-        for (int k = 0; k < 3; k++) g->x[k] += dt * g->v[k];
-        if (A) sand_rotation(A[i], g->w, dt);
-    });
+    double worst = 0;
+    if (sim_parallel(sim, n)) {
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(sim_threads(sim)) reduction(max : worst)
+#endif
+        for (size_t i = 0; i < n; i++) {
+            double d = kick_drift_grain(sim, i, a_t, b_t, dt, A);
+            if (d > worst) worst = d;   /* not fmax: a libm call here (NaN: sand_cells_update) */
+        }
+    } else {
+        for (size_t i = 0; i < n; i++) {
+            double d = kick_drift_grain(sim, i, a_t, b_t, dt, A);
+            if (d > worst) worst = d;
+        }
+    }
+    sim->forces_clear = 1;
+    kick_walls(sim, h);
     if (sim->load) {
         /* Work of constant external loads: F.dx + T.dtheta (one sum, in
          * the grains' order). */
@@ -92,26 +122,39 @@ static void drift(sand_sim *sim, double dt)
         for (int k = 0; k < 3; k++) wl->x[k] += dt * wl->v[k];
         if (wl->mass > 0) wl->travel += dt * (wl->v[0] * wl->axis[0] + wl->v[1] * wl->axis[1] + wl->v[2] * wl->axis[2]);
     }
-    if (sim->box_rate > 0) box_remap(sim, dt);
+    if (sim->box_rate > 0) {
+        box_remap(sim, dt);
+        worst = -1;
+    }
     /* The contacts' pointers and twisting angles turn when the contacts
      * are next read, in the loop that evaluates them (sand_contacts_turn):
      * one pass over the contacts fewer a step. */
     sim->turn_pending = A != NULL || (sim->state & SIM_STATE_TWIST);
+    return worst;
 }
 
-int sand_integrate_forces(sand_sim *s)
+/* The forces at the current positions; then the grains kicked by h (> 0)
+ * if no load is to be added: where the forces are gathered per grain
+ * (two threads), in the gather's pass (s->kicked says so). */
+static int forces(sand_sim *s, double h)
 {
     size_t n = s->n;
-    SIM_FOR(s, n, i, {
-        sand_grain *g = &s->g[i];
-        memset(g->f, 0, sizeof g->f);
-        memset(g->t, 0, sizeof g->t);
-    });
+    if (!s->forces_clear) {
+        SIM_FOR(s, n, i, {
+            sand_grain *g = &s->g[i];
+            memset(g->f, 0, sizeof g->f);
+            memset(g->t, 0, sizeof g->t);
+        });
+    }
+    s->forces_clear = 0;
     for (size_t w = 0; w < s->nw; w++) {
         memset(s->w[w].f, 0, sizeof s->w[w].f);
         memset(s->w[w].t, 0, sizeof s->w[w].t);
     }
+    s->gather_kick = s->load ? 0.0 : h;
+    s->kicked = 0;
     int rc = sand_contacts_update(s);
+    s->gather_kick = 0.0;
     if (rc) return rc;
     if (s->load) {
         SIM_FOR(s, n, i, {
@@ -124,9 +167,12 @@ int sand_integrate_forces(sand_sim *s)
     return SAND_OK;
 }
 
+int sand_integrate_forces(sand_sim *s) { return forces(s, 0.0); }
+
 /* Forces at the new positions, with the walls' work over the drift by the
- * integrator's rule (w_old for the old force, w_new for the new). */
-static int forces_and_wall_work(sand_sim *sim)
+ * integrator's rule (w_old for the old force, w_new for the new); h > 0:
+ * the kick that follows, where the gather can take it (forces). */
+static int forces_and_wall_work(sand_sim *sim, double h)
 {
     double w0 = sim->rule->w_old, w1 = sim->rule->w_new;
     /* Work of the box's remap, by the same rule: each pair's separation
@@ -140,7 +186,7 @@ static int forces_and_wall_work(sand_sim *sim)
         sim->e.work_walls -= w0 * sim->dt *
             (wl->f[0] * wl->v[0] + wl->f[1] * wl->v[1] + wl->f[2] * wl->v[2]);
     }
-    int rc = sand_integrate_forces(sim);
+    int rc = forces(sim, h);
     if (rc) return rc;
     if (sim->box_rate > 0)
         for (int k = 0; k < 3; k++) sim->e.work_box -= w1 * sim->box_strain[k] * sim->virial[k];
@@ -155,23 +201,22 @@ static int forces_and_wall_work(sand_sim *sim)
 static int euler_step(sand_sim *sim)
 {
     int rc;
-    kick(sim, sim->dt);
-    drift(sim, sim->dt);
+    double moved2 = kick_drift(sim, sim->dt, sim->dt);
     sim->t += sim->dt;
     sim->step++;
-    if ((rc = sand_cells_update(sim)) || (rc = forces_and_wall_work(sim))) return rc;
+    if ((rc = sand_cells_update(sim, moved2)) || (rc = forces_and_wall_work(sim, 0.0))) return rc;
     return sand_fixes_apply(sim);
 }
 
 static int verlet_step(sand_sim *sim)
 {
     int rc;
-    kick(sim, 0.5 * sim->dt);
-    drift(sim, sim->dt);
+    double moved2 = kick_drift(sim, 0.5 * sim->dt, sim->dt);
     sim->t += sim->dt;
     sim->step++;
-    if ((rc = sand_cells_update(sim)) || (rc = forces_and_wall_work(sim))) return rc;
-    kick(sim, 0.5 * sim->dt);
+    if ((rc = sand_cells_update(sim, moved2)) || (rc = forces_and_wall_work(sim, 0.5 * sim->dt))) return rc;
+    if (sim->kicked) kick_walls(sim, 0.5 * sim->dt);   /* the grains' in the gather */
+    else kick(sim, 0.5 * sim->dt);
     return sand_fixes_apply(sim);
 }
 

@@ -205,6 +205,9 @@ struct sand_sim {
     size_t *gc_start, *gc_k, *wc_k;
     size_t gc_start_cap, gc_k_cap, wc_k_cap, nwc;
     int gc_valid;
+    int forces_clear;    /* the grains' forces and torques cleared (by the drift) */
+    double gather_kick;  /* > 0: the kick the gather may take with the forces (sim_integrate.c) ... */
+    int kicked;          /* ... and took */
     int turn_pending;    /* the contacts' turn over the last drift is yet to be done
                             (sand_contacts_turn; sim->rot holds the grains' turns) */
     int fused;           /* the common contacts by the fused evaluation (sim_contact.c) ... */
@@ -302,6 +305,26 @@ static inline int sim_parallel(const sand_sim *sim, size_t count) { (void)sim; (
 #define SIM_FOR_WORK(sim, work, count, i, sched, ...) SIM_FOR(sim, count, i, __VA_ARGS__)
 #endif
 
+/* The kick of a grain by h: 1/m and 1/I of each grain type times h
+ * (grains of one type share them), then v += a f, w += b t. */
+static inline void sim_kick_factors(const sand_sim *sim, double h, double a_t[SAND_MAX_TYPES],
+                                    double b_t[SAND_MAX_TYPES])
+{
+    for (int t = 0; t < sim->ntypes; t++) {
+        a_t[t] = h * sim->type_inv_m[t];
+        b_t[t] = h * sim->type_inv_I[t];
+    }
+}
+
+static inline void sim_kick_grain(sand_grain *g, const double *a_t, const double *b_t)
+{
+    double a = a_t[g->type], b = b_t[g->type];
+    for (int k = 0; k < 3; k++) {
+        g->v[k] += a * g->f[k];
+        g->w[k] += b * g->t[k];
+    }
+}
+
 /* The minimum image of a separation d along axis k: on a periodic axis
  * the nearest of d + m L (the box is at least twice the longest cutoff,
  * so a pair in reach has one image in reach). */
@@ -376,7 +399,9 @@ SAND_INTERNAL void sand_contacts_turn(sand_sim *sim);
 
 /* sim_cells.c */
 SAND_INTERNAL int sand_cells_build(sand_sim *sim);       /* neighbour lists, now */
-SAND_INTERNAL int sand_cells_update(sand_sim *sim);      /* rebuild if grains moved far */
+/* Rebuild if grains moved far: worst2 the largest squared displacement of
+ * a grain since the build (the drift's), or < 0 to find it here. */
+SAND_INTERNAL int sand_cells_update(sand_sim *sim, double worst2);
 
 /* sim_integrate.c */
 SAND_INTERNAL int sand_integrate_prepare(sand_sim *sim); /* the rule; refuse a coarse dt */

@@ -152,3 +152,8 @@ TESTS += tests/test-dt-mode
 check_PROGRAMS += tests/test-contact-api
 tests_test_contact_api_LDADD = $(TAP_LDADD) $(LIBCONFIG_LIBS)
 TESTS += tests/test-contact-api
+# A step's passes over the grains: the fused kick and drift, the kick in the gather (issue 12).
+check_PROGRAMS += tests/test-step-passes
+tests_test_step_passes_LDADD = $(TAP_LDADD)
+tests_test_step_passes_LDFLAGS = $(TAP_STATIC)
+TESTS += tests/test-step-passes
