@@ -3,7 +3,8 @@
  * the neighbour test in one pass do what a kick then a drift do, to the
  * bit; the second half-kick, taken in the forces' gather on two threads,
  * is the kick loop's to the bit (and left to that loop where loads are
- * still to be added); symplectic Euler, which has no second kick, too. */
+ * still to be added); symplectic Euler, which has no second kick, too.
+ * Each run slips (the slips' losses and counts compared too). */
 #include "config.h"
 #include <math.h>
 #include <stdio.h>
@@ -59,6 +60,10 @@ static int same_grains(const sand_sim *a, const sand_sim *b, char *why, size_t l
         snprintf(why, len, "energies (total %.17g / %.17g)", ea.total, eb.total);
         return 0;
     }
+    if (memcmp(&a->counts, &b->counts, sizeof a->counts)) {
+        snprintf(why, len, "counts");
+        return 0;
+    }
     snprintf(why, len, "same");
     return 1;
 }
@@ -77,8 +82,12 @@ static void threads_compare(const sand_material *m, sand_integrator integ, int l
         if (k % 25 == 0 || k + 1 == steps) same = same_grains(a, b, why, sizeof why);
     }
     *kicked = b->kicked;
-    tap_ok(same && !a->kicked, "%s: 2 threads every grain and energy of 1 to the bit (%s; %llu made, %llu broken)",
-           what, why, (unsigned long long)a->counts.made, (unsigned long long)a->counts.broken);
+    const sand_counts *c = &a->counts;
+    tap_ok(same && !a->kicked && c->events[SAND_CHANNEL_ROLL] + c->events[SAND_CHANNEL_SLIDE] > 0,
+           "%s: 2 threads every grain, energy and count of 1 to the bit (%s; %llu made, %llu broken, "
+           "%llu rolling and %llu sliding slips)", what, why, (unsigned long long)c->made,
+           (unsigned long long)c->broken, (unsigned long long)c->events[SAND_CHANNEL_ROLL],
+           (unsigned long long)c->events[SAND_CHANNEL_SLIDE]);
     sand_sim_free(a);
     sand_sim_free(b);
 }
