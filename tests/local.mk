@@ -1,5 +1,5 @@
 # TAP unit tests: one test-*.c per src/ module.
-noinst_HEADERS += tests/tap.h tests/turn.h tests/must.h tests/box.h
+noinst_HEADERS += tests/tap.h tests/turn.h tests/must.h tests/box.h tests/same_state.h
 TAP_LDADD = src/libsand.la $(GSL_LIBS) -lm
 # Tests of internals (SAND_INTERNAL, hidden: the shared library does not
 # export them) and of link-time wrapping link libsand statically.

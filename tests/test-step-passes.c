@@ -11,6 +11,7 @@
 #include <string.h>
 #include "sim_internal.h"
 #include "box.h"
+#include "same_state.h"
 
 /* A CCP block of 0.6 um silica, 6 x 6 x 6 cells (864 grains: above
  * SIM_PARALLEL_MIN), every channel on, random velocities of up to vmax/2
@@ -40,51 +41,18 @@ static sand_sim *block(const sand_material *m, int threads, sand_integrator inte
     return s;
 }
 
-static int same_grains(const sand_sim *a, const sand_sim *b, char *why, size_t len)
-{
-    if (a->n != b->n || a->nc != b->nc) {
-        snprintf(why, len, "grains %zu / %zu, contacts %zu / %zu", a->n, b->n, a->nc, b->nc);
-        return 0;
-    }
-    for (size_t i = 0; i < a->n; i++)
-        if (memcmp(a->g[i].x, b->g[i].x, sizeof a->g[i].x) || memcmp(a->g[i].v, b->g[i].v, sizeof a->g[i].v) ||
-            memcmp(a->g[i].w, b->g[i].w, sizeof a->g[i].w) || memcmp(a->g[i].f, b->g[i].f, sizeof a->g[i].f) ||
-            memcmp(a->g[i].t, b->g[i].t, sizeof a->g[i].t)) {
-            snprintf(why, len, "grain %zu", a->id[i]);
-            return 0;
-        }
-    sand_energy ea, eb;
-    sand_sim_energy(a, &ea);
-    sand_sim_energy(b, &eb);
-    if (memcmp(&ea, &eb, sizeof ea)) {
-        snprintf(why, len, "energies (total %.17g / %.17g)", ea.total, eb.total);
-        return 0;
-    }
-    if (memcmp(&a->counts, &b->counts, sizeof a->counts)) {
-        snprintf(why, len, "counts");
-        return 0;
-    }
-    snprintf(why, len, "same");
-    return 1;
-}
-
 /* One thread against two over `steps` steps; *kicked: whether the
  * two-thread run's gather took the grains' kick at its last step. */
 static void threads_compare(const sand_material *m, sand_integrator integ, int loads, uint64_t steps,
                             const char *what, int *kicked)
 {
     sand_sim *a = block(m, 1, integ, loads), *b = block(m, 2, integ, loads);
-    int same = 1;
-    char why[128] = "";
-    for (uint64_t k = 0; k < steps && same; k++) {
-        MUST(sand_sim_step(a));
-        MUST(sand_sim_step(b));
-        if (k % 25 == 0 || k + 1 == steps) same = same_grains(a, b, why, sizeof why);
-    }
+    char why[128];
+    int same = steps_same(a, b, steps, 25, why, sizeof why);
     *kicked = b->kicked;
     const sand_counts *c = &a->counts;
     tap_ok(same && !a->kicked && c->events[SAND_CHANNEL_ROLL] + c->events[SAND_CHANNEL_SLIDE] > 0,
-           "%s: 2 threads every grain, energy and count of 1 to the bit (%s; %llu made, %llu broken, "
+           "%s: 2 threads every grain, contact, energy and count of 1 to the bit (%s; %llu made, %llu broken, "
            "%llu rolling and %llu sliding slips)", what, why, (unsigned long long)c->made,
            (unsigned long long)c->broken, (unsigned long long)c->events[SAND_CHANNEL_ROLL],
            (unsigned long long)c->events[SAND_CHANNEL_SLIDE]);
