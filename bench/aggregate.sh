@@ -68,11 +68,34 @@ lammps() { # lammps FILE RANKS N STEPS
 
 echo "aggregates of 0.6 um silica, every channel on, dt = period/50; sand: bench-sand (threads),"
 echo "LAMMPS $lver: $input (loop time, MPI ranks); median of $RUNS runs; $nproc cores"
-echo "system,grains,contacts,threads,sand_ns_per_grain_step,lammps_ns_per_grain_step,lammps_over_sand,peak_rss_kb,date,nproc" > "$work/bench.csv"
+echo "system,grains,contacts,threads,sand_ns_per_grain_step,lammps_ns_per_grain_step,lammps_over_sand,peak_rss_kb,date,nproc,vcpu_alone_ns,vcpu_together_ns" > "$work/bench.csv"
+# Each vCPU's own speed just before a row on several threads: one thread of
+# the 20,000-grain PCA aggregate pinned to each (taskset), in turn (alone)
+# and on all at once (together), ns per grain-step joined by '/'. On this
+# shared host two threads ran 1.85-1.99x in some minutes and 1.4-1.5x in
+# others; one vCPU was slow alone in one such spell, in another neither
+# was, alone or together (bench/PROFILE.md): the columns tell them apart.
+vcpu() { OMP_NUM_THREADS=1 taskset -c "$1" "$sand" 20000 "$SEED" 100 pca 1 2>/dev/null | sed -n 's/^ns_per_grain_step=//p'; }
+vcpus() { # vcpus alone|together
+    command -v taskset >/dev/null 2>&1 || return 0
+    c=0
+    while [ "$c" -lt "$nproc" ]; do
+        if [ "$1" = alone ]; then vcpu "$c" > "$work/vcpu.$c"; else vcpu "$c" > "$work/vcpu.$c" & fi
+        c=$((c + 1))
+    done
+    wait
+    c=0 out=
+    while [ "$c" -lt "$nproc" ]; do
+        v=$(cat "$work/vcpu.$c"); out=${out:+$out/}${v:-n/a}
+        c=$((c + 1))
+    done
+    echo "$out"
+}
 printf '%-6s %7s %8s %7s %6s %14s %16s %11s\n' system grains contacts threads steps 'sand ns/g-step' 'LAMMPS ns/g-step' LAMMPS/sand
 row() { # row KIND N THREADS STEPS: runs sand (and LAMMPS on as many ranks), prints and records
     kind=$1 n=$2 th=$3 steps=$4
     i=0; : > "$work/sand.t"; : > "$work/lmp.t"
+    va=; vt=; [ "$th" -le 1 ] || { va=$(vcpus alone); vt=$(vcpus together); }
     while [ "$i" -lt "$RUNS" ]; do
         OMP_NUM_THREADS=$th "$sand" "$n" "$SEED" "$steps" "$kind" "$th" > "$work/sand.kv"
         kv ns_per_grain_step "$work/sand.kv" >> "$work/sand.t"
@@ -88,8 +111,8 @@ row() { # row KIND N THREADS STEPS: runs sand (and LAMMPS on as many ranks), pri
     fi
     nn=$(kv n "$work/sand.kv"); nc=$(kv contacts "$work/sand.kv"); rss=$(kv peak_rss_kb "$work/sand.kv")
     printf '%-6s %7s %8s %7s %6s %14.1f %16s %11s\n' "$kind" "$nn" "$nc" "$th" "$steps" "$ts" "${tl:-n/a}" "${ratio:-n/a}"
-    echo "#   sand runs: $(tr '\n' ' ' < "$work/sand.t")| LAMMPS runs: $(tr '\n' ' ' < "$work/lmp.t")| energy drift $(kv energy_rel_drift "$work/sand.kv"), peak RSS $rss kB"
-    echo "$kind,$nn,$nc,$th,$ts,$tl,$ratio,$rss,$date,$nproc" >> "$work/bench.csv"
+    echo "#   sand runs: $(tr '\n' ' ' < "$work/sand.t")| LAMMPS runs: $(tr '\n' ' ' < "$work/lmp.t")| energy drift $(kv energy_rel_drift "$work/sand.kv"), peak RSS $rss kB${va:+; each vCPU, one thread pinned: alone $va, together $vt}"
+    echo "$kind,$nn,$nc,$th,$ts,$tl,$ratio,$rss,$date,$nproc,$va,$vt" >> "$work/bench.csv"
 }
 for kind in $KINDS; do
     for n in $SIZES; do
