@@ -273,7 +273,7 @@ int sand_law_pair(sand_law *law, const sand_law_body *i, const sand_law_body *j,
     s->gc_valid = 0;   /* the engine's per-grain gather lists: this call's contact */
     int rc = SAND_OK;
     if (initial && !*live) rc = sand_contacts_initial(s);
-    if (!rc) rc = sand_contacts_update(s);
+    if (!rc) rc = sand_contacts_update(s, 0.0);
     if (rc) return rc;
     if (initial) s->nfix = 0;   /* as sand_sim_prepare: the contacts at t = 0 form silently */
     int was = *live;

@@ -132,17 +132,17 @@ static int gather_lists(sand_sim *sim)
 
 /* The contacts' forces on the bodies: f on j, -f on i, and the torques;
  * each grain's sum in the contacts' order (in parallel over grains), each
- * wall's in the order of its contacts; then each grain kicked by
- * sim->gather_kick if it asks (one pass over the grains fewer). */
-static int forces_gather(sand_sim *sim)
+ * wall's in the order of its contacts; then each grain kicked by h if
+ * h > 0 (one pass over the grains fewer). */
+static int forces_gather(sand_sim *sim, double h)
 {
     if (!sim->gc_valid && gather_lists(sim)) return SAND_ENOMEM;
     size_t n = sim->n;
     const sim_ceval *ce = sim->ce;
     const size_t *start = sim->gc_start, *gk = sim->gc_k;
     double a_t[SAND_MAX_TYPES], b_t[SAND_MAX_TYPES];
-    int kick = sim->gather_kick > 0;
-    if (kick) sim_kick_factors(sim, sim->gather_kick, a_t, b_t);
+    int kick = h > 0;
+    if (kick) sim_kick_factors(sim, h, a_t, b_t);
     SIM_FOR(sim, n, i, {
         sand_grain *g = &sim->g[i];
         for (size_t q = start[i]; q < start[i + 1]; q++) {
@@ -850,7 +850,7 @@ static int contacts_update_serial(sand_sim *sim)
     return SAND_OK;
 }
 
-static int contacts_update(sand_sim *sim)
+static int contacts_update(sand_sim *sim, double kick)
 {
     int rc, broke;
     size_t nc = sim->nc;
@@ -901,10 +901,10 @@ static int contacts_update(sand_sim *sim)
     if ((rc = contacts_scan(sim, 0))) return rc;
     if (sim->periodic)
         for (size_t k = 0; k < sim->nc; k++) virial_add(sim, &sim->c[k], &sim->ce[k]);
-    return forces_gather(sim);
+    return forces_gather(sim, kick);
 }
 
-int sand_contacts_update(sand_sim *sim)
+int sand_contacts_update(sand_sim *sim, double kick)
 {
     size_t nc = sim->nc;
     if (sand_grow((void **)&sim->ce, &sim->capce, nc + 1, sizeof *sim->ce) ||
@@ -913,7 +913,8 @@ int sand_contacts_update(sand_sim *sim)
         return SAND_ENOMEM;
     sim->virial[0] = sim->virial[1] = sim->virial[2] = 0.0;
     sim->npre = nc;
-    int rc = contacts_update(sim);
+    sim->kicked = 0;
+    int rc = contacts_update(sim, kick);
     sim->npre = 0;
     return rc;
 }

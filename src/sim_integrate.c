@@ -78,7 +78,8 @@ static inline double kick_drift_grain(sand_sim *sim, size_t i, const double *a_t
 }
 
 /* The kick of h and the drift of dt: the same operations as a kick, then
- * a drift, on the same values, in one pass over the grains (each pass is
+ * a drift, on the same values, and the forces cleared for the evaluation
+ * that follows (forces_and_wall_work), in one pass over the grains (each pass is
  * the whole grain array through the cache; at 20,000 grains on two
  * threads the four passes, these two, the forces' clearing and the
  * neighbour test, were 14 % of a step). Returns the largest squared
@@ -105,7 +106,6 @@ static double kick_drift(sand_sim *sim, double h, double dt)
             if (d > worst) worst = d;
         }
     }
-    sim->forces_clear = 1;
     kick_walls(sim, h);
     if (sim->load) {
         /* Work of constant external loads: F.dx + T.dtheta (one sum, in
@@ -133,28 +133,25 @@ static double kick_drift(sand_sim *sim, double h, double dt)
     return worst;
 }
 
-/* The forces at the current positions; then the grains kicked by h (> 0)
- * if no load is to be added: where the forces are gathered per grain
- * (two threads), in the gather's pass (s->kicked says so). */
-static int forces(sand_sim *s, double h)
+/* The forces at the current positions (the grains' cleared first unless
+ * `cleared`: by the drift); then the grains kicked by h (> 0) if no load
+ * is to be added, where the forces are gathered per grain (two threads),
+ * in the gather's pass (s->kicked says so). */
+static int forces(sand_sim *s, double h, int cleared)
 {
     size_t n = s->n;
-    if (!s->forces_clear) {
+    if (!cleared) {
         SIM_FOR(s, n, i, {
             sand_grain *g = &s->g[i];
             memset(g->f, 0, sizeof g->f);
             memset(g->t, 0, sizeof g->t);
         });
     }
-    s->forces_clear = 0;
     for (size_t w = 0; w < s->nw; w++) {
         memset(s->w[w].f, 0, sizeof s->w[w].f);
         memset(s->w[w].t, 0, sizeof s->w[w].t);
     }
-    s->gather_kick = s->load ? 0.0 : h;
-    s->kicked = 0;
-    int rc = sand_contacts_update(s);
-    s->gather_kick = 0.0;
+    int rc = sand_contacts_update(s, s->load ? 0.0 : h);
     if (rc) return rc;
     if (s->load) {
         SIM_FOR(s, n, i, {
@@ -167,11 +164,12 @@ static int forces(sand_sim *s, double h)
     return SAND_OK;
 }
 
-int sand_integrate_forces(sand_sim *s) { return forces(s, 0.0); }
+int sand_integrate_forces(sand_sim *s) { return forces(s, 0.0, 0); }
 
-/* Forces at the new positions, with the walls' work over the drift by the
- * integrator's rule (w_old for the old force, w_new for the new); h > 0:
- * the kick that follows, where the gather can take it (forces). */
+/* Forces at the new positions (after kick_drift, which cleared them),
+ * with the walls' work over the drift by the integrator's rule (w_old for
+ * the old force, w_new for the new); h > 0: the kick that follows, where
+ * the gather can take it (forces). */
 static int forces_and_wall_work(sand_sim *sim, double h)
 {
     double w0 = sim->rule->w_old, w1 = sim->rule->w_new;
@@ -186,7 +184,7 @@ static int forces_and_wall_work(sand_sim *sim, double h)
         sim->e.work_walls -= w0 * sim->dt *
             (wl->f[0] * wl->v[0] + wl->f[1] * wl->v[1] + wl->f[2] * wl->v[2]);
     }
-    int rc = forces(sim, h);
+    int rc = forces(sim, h, 1);
     if (rc) return rc;
     if (sim->box_rate > 0)
         for (int k = 0; k < 3; k++) sim->e.work_box -= w1 * sim->box_strain[k] * sim->virial[k];

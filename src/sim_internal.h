@@ -205,9 +205,7 @@ struct sand_sim {
     size_t *gc_start, *gc_k, *wc_k;
     size_t gc_start_cap, gc_k_cap, wc_k_cap, nwc;
     int gc_valid;
-    int forces_clear;    /* the grains' forces and torques cleared (by the drift) */
-    double gather_kick;  /* > 0: the kick the gather may take with the forces (sim_integrate.c) ... */
-    int kicked;          /* ... and took */
+    int kicked;          /* the last evaluation's gather took the grains' kick (sand_contacts_update) */
     int turn_pending;    /* the contacts' turn over the last drift is yet to be done
                             (sand_contacts_turn; sim->rot holds the grains' turns) */
     int fused;           /* the common contacts by the fused evaluation (sim_contact.c) ... */
@@ -389,7 +387,10 @@ SAND_INTERNAL int sand_impact_initial(const sand_sim *sim, const sim_pairc *pc, 
                                       double delta);
 
 /* sim_contact.c */
-SAND_INTERNAL int sand_contacts_update(sand_sim *sim);   /* forces of all contacts */
+/* The forces of all contacts; kick > 0: where the forces are gathered per
+ * grain (two threads), each grain is then kicked by it in the same pass
+ * (sim->kicked says whether). */
+SAND_INTERNAL int sand_contacts_update(sand_sim *sim, double kick);
 SAND_INTERNAL int sand_contacts_initial(sand_sim *sim);  /* contacts at t = 0 */
 SAND_INTERNAL int sand_fixes_apply(sand_sim *sim);       /* event energy corrections */
 /* The drift's turn of the contacts' pointers and twisting angles, if it
