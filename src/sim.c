@@ -15,6 +15,7 @@ sand_sim *sand_sim_alloc(const sand_material *m)
     sand_sim *s = calloc(1, sizeof *s);
     if (!s) { sand_error(SAND_ENOMEM, "out of memory (simulation)"); return NULL; }
     s->mat = *m;
+    s->lanes = sand_root_lanes_best();
     s->channels = SAND_CH_NORMAL | SAND_CH_TANGENTIAL;
     for (int k = 0; k < SAND_NCHANNELS; k++) {
         const sand_channel_info *ch = sand_channel(k);

@@ -96,14 +96,17 @@ SAND_INTERNAL extern const sim_channel sand_channel_damping;  /* sim_damping.c *
 /* The channels switched on, grouped by what they do (at prepare). */
 SAND_INTERNAL void sand_channels_prepare(sand_sim *sim);
 
-/* The JKR roots of contacts k .. k + m - 1 (m <= 4; sim_normal.c) at the
- * overlaps of sim->pre, into sim->pre[].y: bit for bit the root the
- * normal channel finds from each contact's last one, or 0 where that
- * search falls back (no last root, near pull-off, beyond the break). */
+/* The JKR roots of contacts k .. k + m - 1 (m <= SAND_ROOT_LANES;
+ * sim_normal.c) at the overlaps of sim->pre, into sim->pre[].y: bit for
+ * bit the root the normal channel finds from each contact's last one, or
+ * 0 where that search falls back (no last root, near pull-off, beyond the
+ * break). In the lanes sim->lanes names. */
 SAND_INTERNAL void sand_jkr_roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m);
-/* The same, scalar != 0: in the scalar lanes (the code of a build
- * without SSE2), which tests/test-jkr-roots.c holds to the SSE2 lanes. */
-SAND_INTERNAL void sand_jkr_roots_lanes(const sand_sim *sim, sim_pre *pre, size_t k, size_t m, int scalar);
+/* The same in the given lanes (SAND_LANES_*): 0 if this build or
+ * processor has none such (tests/test-jkr-roots.c holds each to the
+ * scalar ones); and the fastest this processor has. */
+SAND_INTERNAL int sand_jkr_roots_lanes(const sand_sim *sim, sim_pre *pre, size_t k, size_t m, int lanes);
+SAND_INTERNAL int sand_root_lanes_best(void);
 
 /* The springs of contact c (sim_springs.c; at least one spring channel
  * on): slips (the bits of the channels that slipped, into *slipped, and

@@ -744,8 +744,8 @@ void sand_contacts_turn(sand_sim *sim)
     sim->turn_pending = 0;
 }
 
-/* The geometry now of contacts k .. k + m - 1 (m <= 4), and their JKR
- * roots (sim->pre), found side by side. */
+/* The geometry now of contacts k .. k + m - 1 (m <= SAND_ROOT_LANES), and
+ * their JKR roots (sim->pre), found side by side. */
 static void contacts_geometry(const sand_sim *sim, size_t k, size_t m)
 {
     if (sim->turn_pending) contacts_turn(sim, k, m);
@@ -755,6 +755,15 @@ static void contacts_geometry(const sand_sim *sim, size_t k, size_t m)
         g->delta = pair_geometry(sim, c->i, c->j, c->pub.j_is_wall, g->n, &g->L);
     }
     if (sim->channels & SAND_CH_NORMAL) sand_jkr_roots(sim, sim->pre, k, m);
+}
+
+/* Contacts k .. k + m - 1 (m <= SAND_ROOT_LANES): their geometry and
+ * roots side by side, then their evaluations four at a time, into e and
+ * fl. */
+static void contacts_block(const sand_sim *sim, size_t k, size_t m, sim_ceval *e, sim_cflag *fl)
+{
+    contacts_geometry(sim, k, m);
+    for (size_t q = 0; q < m; q += 4) contacts_eval(sim, k + q, m - q < 4 ? m - q : 4, e + q, fl + q);
 }
 
 /* The damping losses apart from the serial pass. sim->dl[k]: the loss of
@@ -804,12 +813,11 @@ static int contacts_update_serial(sand_sim *sim)
     uint64_t taken = 0;
     size_t nc0 = sim->nc;
     for (size_t b = 0; b < sim->nc;) {
-        /* a block of four evaluated, then settled and applied in order */
-        size_t m = sim->nc - b < 4 ? sim->nc - b : 4, orig[4];
-        sim_ceval e[4];
-        sim_cflag fl[4];
-        contacts_geometry(sim, b, m);
-        contacts_eval(sim, b, m, e, fl);
+        /* a block evaluated, then settled and applied in order */
+        size_t m = sim->nc - b < SAND_ROOT_LANES ? sim->nc - b : SAND_ROOT_LANES, orig[SAND_ROOT_LANES];
+        sim_ceval e[SAND_ROOT_LANES];
+        sim_cflag fl[SAND_ROOT_LANES];
+        contacts_block(sim, b, m, e, fl);
         for (size_t i = 0; i < m; i++) orig[i] = b + i;
         for (size_t i = 0; i < m;) {
             size_t k = b + i;
@@ -826,10 +834,8 @@ static int contacts_update_serial(sand_sim *sim)
                     e[i] = e[last - b];
                     fl[i] = fl[last - b];
                     m = last - b;
-                } else {
-                    contacts_geometry(sim, k, 1);
-                    contacts_eval(sim, k, 1, &e[i], &fl[i]);
-                }
+                } else
+                    contacts_block(sim, k, 1, &e[i], &fl[i]);
                 continue;
             }
             apply(sim, &sim->c[k], &e[i]);
@@ -864,10 +870,9 @@ static int contacts_update(sand_sim *sim, double kick)
     SIM_FOR_WORK(sim, nc, (nc + SIM_CHUNK - 1) / SIM_CHUNK, q, guided, {
         size_t k1 = (q + 1) * SIM_CHUNK < nc ? (q + 1) * SIM_CHUNK : nc;
         unsigned char ev = (unsigned char)every;
-        for (size_t k = q * SIM_CHUNK; k < k1; k += 4) {
-            size_t m = k1 - k < 4 ? k1 - k : 4;
-            contacts_geometry(sim, k, m);
-            contacts_eval(sim, k, m, &sim->ce[k], &sim->cf[k]);
+        for (size_t k = q * SIM_CHUNK; k < k1; k += SAND_ROOT_LANES) {
+            size_t m = k1 - k < SAND_ROOT_LANES ? k1 - k : SAND_ROOT_LANES;
+            contacts_block(sim, k, m, &sim->ce[k], &sim->cf[k]);
         }
         for (size_t k = q * SIM_CHUNK; k < k1; k++) {
             const sim_cflag *f = &sim->cf[k];

@@ -85,6 +85,11 @@ typedef struct sim_cflag {
  * of four contacts before the block is evaluated (sim_contact.c): the
  * Newton steps of four contacts side by side overlap their divisions, for
  * which one contact's chain of steps waits (23 % of the paper-size cake). */
+/* The roots are found SAND_ROOT_LANES contacts at a time (sim_normal.c),
+ * in the scalar lanes (any build), SSE2's or, chosen at run time, AVX2's. */
+#define SAND_ROOT_LANES 8
+enum { SAND_LANES_SCALAR, SAND_LANES_SSE2, SAND_LANES_AVX2 };
+
 typedef struct sim_pre {
     double n[3], delta, L;   /* pair_geometry's unit normal, overlap, distance */
     double y;                /* sqrt(a/a0) at delta, as the normal channel finds it */
@@ -208,6 +213,7 @@ struct sand_sim {
     int kicked;          /* the last evaluation's gather took the grains' kick (sand_contacts_update) */
     int turn_pending;    /* the contacts' turn over the last drift is yet to be done
                             (sand_contacts_turn; sim->rot holds the grains' turns) */
+    int lanes;           /* the JKR roots' lanes (SAND_LANES_*, sand_root_lanes_best) */
     int fused;           /* the common contacts by the fused evaluation (sim_contact.c) ... */
     uint64_t fused_evals;/* ... how many it took on the one-thread path (its test) */
     int threads;         /* threads asked for (sand_sim_set_threads; 0: OMP_NUM_THREADS, else 1) ... */

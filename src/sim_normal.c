@@ -8,6 +8,14 @@
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
+/* AVX2 lanes built where the compiler can target them per function (the
+ * rest of the build stays at the baseline) */
+#if defined(__x86_64__) && defined(__GNUC__)
+#define SAND_HAVE_AVX2_LANES 1
+#include <immintrin.h>
+#else
+#define SAND_HAVE_AVX2_LANES 0
+#endif
 #include "sim_channel.h"
 
 static void normal_pair(const sand_sim *sim, sim_pairc *pc)
@@ -67,14 +75,17 @@ static double jkr_radius_warm(const sand_pair *p, double delta, double *y_io)
     return a;
 }
 
-/* The Newton steps of jkr_radius_warm in four lanes (a lane that has
- * ended keeps its y; done: ended by the test, not by a fall-back). */
-static inline void lanes_scalar(double y[4], const double w[4], int live[4], int done[4])
+/* The Newton steps of jkr_radius_warm in SAND_ROOT_LANES lanes (a lane
+ * that has ended keeps its y; done: ended by the test, not by a
+ * fall-back). */
+static inline void lanes_scalar(double y[SAND_ROOT_LANES], const double w[SAND_ROOT_LANES],
+                                int live[SAND_ROOT_LANES], int done[SAND_ROOT_LANES])
 {
-    int any = live[0] | live[1] | live[2] | live[3];
+    int any = 0;
+    for (int l = 0; l < SAND_ROOT_LANES; l++) any |= live[l];
     for (int it = 0; it < JKR_ITER && any; it++) {
         any = 0;
-        for (int l = 0; l < 4; l++) {
+        for (int l = 0; l < SAND_ROOT_LANES; l++) {
             double dg, step = jkr_step(y[l], w[l], &dg);
             double yn = y[l] - step;
             int go = live[l] & !(dg < 0.5), end = fabs(step) <= JKR_TOL * yn;
@@ -89,21 +100,27 @@ static inline void lanes_scalar(double y[4], const double w[4], int live[4], int
 #ifdef __SSE2__
 /* The same, two lanes a register: jkr_step's and the test's operations,
  * each correctly rounded as the scalar one is, on half the instructions
- * (the roots were a fifth of a dense aggregate's step). */
-static inline void lanes_sse2(double y[4], const double w[4], const int live[4], int done[4])
+ * (the roots were a fifth of a dense aggregate's step). Eight lanes, four
+ * chains of Newton steps side by side: each step waits on its division,
+ * and four lanes left the core idle for most of it (bench/PROFILE.md). */
+static inline void lanes_sse2(double y[SAND_ROOT_LANES], const double w[SAND_ROOT_LANES],
+                              const int live[SAND_ROOT_LANES], int done[SAND_ROOT_LANES])
 {
+    enum { NR = SAND_ROOT_LANES / 2 };
     const __m128d four = _mm_set1_pd(4.0), c23 = _mm_set1_pd(2.0 / 3.0), half = _mm_set1_pd(0.5),
                   tol = _mm_set1_pd(JKR_TOL), absmask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
-    __m128d Y[2], W[2], LIVE[2], DONE[2];
-    for (int h = 0; h < 2; h++) {
+    __m128d Y[NR], W[NR], LIVE[NR], DONE[NR];
+    int any = 0;
+    for (int h = 0; h < NR; h++) {
         Y[h] = _mm_loadu_pd(y + 2 * h);
         W[h] = _mm_loadu_pd(w + 2 * h);
         LIVE[h] = _mm_castsi128_pd(_mm_set_epi64x(-(long long)live[2 * h + 1], -(long long)live[2 * h]));
         DONE[h] = _mm_setzero_pd();
+        any |= live[2 * h] | live[2 * h + 1];
     }
-    int any = live[0] | live[1] | live[2] | live[3];
     for (int it = 0; it < JKR_ITER && any; it++) {
-        for (int h = 0; h < 2; h++) {
+        __m128d still = _mm_setzero_pd();
+        for (int h = 0; h < NR; h++) {
             __m128d yy = Y[h], y3 = _mm_mul_pd(_mm_mul_pd(yy, yy), yy);
             __m128d dg = _mm_sub_pd(_mm_mul_pd(four, y3), c23);
             __m128d g = _mm_sub_pd(_mm_sub_pd(_mm_mul_pd(y3, yy), _mm_mul_pd(c23, yy)), W[h]);
@@ -113,10 +130,11 @@ static inline void lanes_sse2(double y[4], const double w[4], const int live[4],
             Y[h] = _mm_or_pd(_mm_and_pd(go, yn), _mm_andnot_pd(go, yy));
             DONE[h] = _mm_or_pd(DONE[h], _mm_and_pd(go, end));
             LIVE[h] = _mm_andnot_pd(end, go);
+            still = _mm_or_pd(still, LIVE[h]);
         }
-        any = _mm_movemask_pd(_mm_or_pd(LIVE[0], LIVE[1])) != 0;
+        any = _mm_movemask_pd(still) != 0;
     }
-    for (int h = 0; h < 2; h++) {
+    for (int h = 0; h < NR; h++) {
         _mm_storeu_pd(y + 2 * h, Y[h]);
         int d = _mm_movemask_pd(DONE[h]);
         done[2 * h] = d & 1;
@@ -125,13 +143,73 @@ static inline void lanes_sse2(double y[4], const double w[4], const int live[4],
 }
 #endif
 
-/* jkr_radius_warm's search for up to four contacts at once, each lane
- * taking the steps it would take alone; a lane whose search would fall
- * back is left to it (y = 0). */
-static inline void roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m, int scalar)
+#if SAND_HAVE_AVX2_LANES
+/* The same, four lanes a register, on a processor with AVX2 (chosen at
+ * run time, sand_sim_alloc): the same operations, without FMA (not
+ * enabled here: a fused multiply-add rounds once, not twice), so the
+ * same bits as the SSE2 and scalar lanes (tests/test-jkr-roots.c). */
+__attribute__((target("avx2"))) static void lanes_avx2(double y[SAND_ROOT_LANES], const double w[SAND_ROOT_LANES],
+                                                       const int live[SAND_ROOT_LANES], int done[SAND_ROOT_LANES])
 {
-    double y[4] = {1, 1, 1, 1}, w[4] = {0};
-    int live[4] = {0}, done[4] = {0};
+    enum { NR = SAND_ROOT_LANES / 4 };
+    const __m256d four = _mm256_set1_pd(4.0), c23 = _mm256_set1_pd(2.0 / 3.0), half = _mm256_set1_pd(0.5),
+                  tol = _mm256_set1_pd(JKR_TOL),
+                  absmask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
+    __m256d Y[NR], W[NR], LIVE[NR], DONE[NR];
+    int any = 0;
+    for (int h = 0; h < NR; h++) {
+        const int *lv = live + 4 * h;
+        Y[h] = _mm256_loadu_pd(y + 4 * h);
+        W[h] = _mm256_loadu_pd(w + 4 * h);
+        LIVE[h] = _mm256_castsi256_pd(
+            _mm256_set_epi64x(-(long long)lv[3], -(long long)lv[2], -(long long)lv[1], -(long long)lv[0]));
+        DONE[h] = _mm256_setzero_pd();
+        any |= lv[0] | lv[1] | lv[2] | lv[3];
+    }
+    for (int it = 0; it < JKR_ITER && any; it++) {
+        __m256d still = _mm256_setzero_pd();
+        for (int h = 0; h < NR; h++) {
+            __m256d yy = Y[h], y3 = _mm256_mul_pd(_mm256_mul_pd(yy, yy), yy);
+            __m256d dg = _mm256_sub_pd(_mm256_mul_pd(four, y3), c23);
+            __m256d g = _mm256_sub_pd(_mm256_sub_pd(_mm256_mul_pd(y3, yy), _mm256_mul_pd(c23, yy)), W[h]);
+            __m256d step = _mm256_div_pd(g, dg), yn = _mm256_sub_pd(yy, step);
+            __m256d go = _mm256_andnot_pd(_mm256_cmp_pd(dg, half, _CMP_LT_OQ), LIVE[h]);
+            __m256d end = _mm256_cmp_pd(_mm256_and_pd(step, absmask), _mm256_mul_pd(tol, yn), _CMP_LE_OQ);
+            Y[h] = _mm256_or_pd(_mm256_and_pd(go, yn), _mm256_andnot_pd(go, yy));
+            DONE[h] = _mm256_or_pd(DONE[h], _mm256_and_pd(go, end));
+            LIVE[h] = _mm256_andnot_pd(end, go);
+            still = _mm256_or_pd(still, LIVE[h]);
+        }
+        any = _mm256_movemask_pd(still) != 0;
+    }
+    for (int h = 0; h < NR; h++) {
+        _mm256_storeu_pd(y + 4 * h, Y[h]);
+        int d = _mm256_movemask_pd(DONE[h]);
+        for (int q = 0; q < 4; q++) done[4 * h + q] = d >> q & 1;
+    }
+}
+#endif
+
+int sand_root_lanes_best(void)
+{
+#if SAND_HAVE_AVX2_LANES
+    if (__builtin_cpu_supports("avx2")) return SAND_LANES_AVX2;
+#endif
+#ifdef __SSE2__
+    return SAND_LANES_SSE2;
+#else
+    return SAND_LANES_SCALAR;
+#endif
+}
+
+/* jkr_radius_warm's search for up to SAND_ROOT_LANES contacts at once,
+ * each lane taking the steps it would take alone; a lane whose search
+ * would fall back is left to it (y = 0). */
+static inline int roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m, int lanes)
+{
+    double y[SAND_ROOT_LANES], w[SAND_ROOT_LANES] = {0};
+    int live[SAND_ROOT_LANES] = {0}, done[SAND_ROOT_LANES] = {0};
+    for (int l = 0; l < SAND_ROOT_LANES; l++) y[l] = 1.0;
     for (size_t l = 0; l < m; l++) {
         const sim_contact *c = &sim->c[k + l];
         const sand_pair *p = &c->pc->p;
@@ -141,23 +219,28 @@ static inline void roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m, 
         w[l] = jkr_w(p, pre[k + l].delta);
         live[l] = 1;
     }
-#ifdef __SSE2__
-    if (!scalar) lanes_sse2(y, w, live, done);
-    else
+    switch (lanes) {
+#if SAND_HAVE_AVX2_LANES
+    case SAND_LANES_AVX2: lanes_avx2(y, w, live, done); break;
 #endif
-        lanes_scalar(y, w, live, done);
-    (void)scalar;
+#ifdef __SSE2__
+    case SAND_LANES_SSE2: lanes_sse2(y, w, live, done); break;
+#endif
+    case SAND_LANES_SCALAR: lanes_scalar(y, w, live, done); break;
+    default: return 0;
+    }
     for (size_t l = 0; l < m; l++)
         if (done[l]) pre[k + l].y = y[l];
+    return 1;
 }
 
-/* The engine's: the lanes chosen at compile time. */
-void sand_jkr_roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m) { roots(sim, pre, k, m, 0); }
-
-void sand_jkr_roots_lanes(const sand_sim *sim, sim_pre *pre, size_t k, size_t m, int scalar)
+int sand_jkr_roots_lanes(const sand_sim *sim, sim_pre *pre, size_t k, size_t m, int lanes)
 {
-    roots(sim, pre, k, m, scalar);
+    return roots(sim, pre, k, m, lanes);
 }
+
+/* The engine's: the lanes chosen for the processor (sand_sim_alloc). */
+void sand_jkr_roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m) { (void)roots(sim, pre, k, m, sim->lanes); }
 
 /* F(a) of PD08 eq. 13: F = 4 F_c ((a/a0)^3 - (a/a0)^(3/2)) = 4 F_c y^3 (y^3 - 1),
  * y^2 = a/a0. The potential is evaluated only when asked (normal_pot). */
