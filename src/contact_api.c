@@ -98,6 +98,7 @@ sand_law *sand_law_new(const struct sand_scene *sc, int ntypes, const double *ra
     s->ev = NULL; s->nev = s->capev = 0; s->ev_mask = 0;
     s->obs = NULL; s->nobs = s->capobs = 0;
     s->nb_start = law->nb_start; s->nb_j = law->nb_j; s->nb_c = law->nb_c;
+    s->open = NULL; s->nopen = s->open_cap = 0; s->open_valid = 0;   /* the scan tests its pair */
     s->wnb_start = law->wnb_start; s->wnb_i = law->wnb_i; s->wnb_c = law->wnb_c;
     s->x_built = NULL; s->xw_built = NULL; s->rot = NULL; s->sort_key = NULL; s->sort_g = NULL;
     s->cell_head = s->cell_next = s->cell_of = NULL;

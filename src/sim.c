@@ -36,7 +36,7 @@ void sand_sim_free(sand_sim *s)
     free(s->sort_key); free(s->sort_g); free(s->rot);
     free(s->pgg); free(s->pgw);
     free(s->c); free(s->ce); free(s->cf); free(s->dl); free(s->dl_chunk); free(s->chunk_ev); free(s->pre); free(s->scan); free(s->gc_start); free(s->gc_k); free(s->wc_k);
-    free(s->nb_start); free(s->nb_j); free(s->nb_c);
+    free(s->nb_start); free(s->nb_j); free(s->nb_c); free(s->open);
     free(s->wnb_start); free(s->wnb_i); free(s->wnb_c);
     free(s->x_built); free(s->xw_built);
     free(s->cell_head); free(s->cell_next); free(s->cell_of); free(s->big);

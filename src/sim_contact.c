@@ -237,12 +237,36 @@ static int contact_take(sand_sim *sim, const sim_contact *c, const sim_ceval *e,
     return SAND_OK;
 }
 
+void sand_open_collect(sand_sim *sim)
+{
+    sim->nopen = 0;
+    sim->open_valid = 1;
+    for (size_t i = 0; i < sim->n; i++)
+        for (size_t e = sim->nb_start[i]; e < sim->nb_start[i + 1]; e++)
+            if (sim->nb_c[e] < 0) sand_open_push(sim, i, e);
+}
+
+void sand_open_push(sand_sim *sim, size_t i, size_t e)
+{
+    if (!sim->open_valid) return;
+    if (sand_grow((void **)&sim->open, &sim->open_cap, sim->nopen + 1, sizeof *sim->open)) {
+        sim->open_valid = 0;
+        return;
+    }
+    sim->open[sim->nopen][0] = i;
+    sim->open[sim->nopen][1] = e;
+    sim->nopen++;
+}
+
 /* Remove contact k (swap with the last), fixing back-pointers. */
 static void contact_remove(sand_sim *sim, size_t k)
 {
     sim_contact *c = &sim->c[k];
     if (c->pub.j_is_wall) sim->wnb_c[c->nb] = -1;
-    else sim->nb_c[c->nb] = -1;
+    else {
+        sim->nb_c[c->nb] = -1;
+        sand_open_push(sim, c->i < c->j ? c->i : c->j, (size_t)c->nb);   /* listed under the lower */
+    }
     size_t last = sim->nc - 1;
     if (sim->npre == sim->nc) {   /* during the evaluation: the last one's geometry moves too */
         sim->pre[k] = sim->pre[last];
@@ -417,14 +441,19 @@ static int contact_break(sand_sim *sim, size_t k, double delta, const double n[3
     return SAND_OK;
 }
 
+/* Whether grain i's entry e is open and now overlaps. */
+static inline int entry_touches(const sand_sim *sim, size_t i, size_t e)
+{
+    if (sim->nb_c[e] >= 0) return 0;
+    double L, n[3];
+    return pair_geometry(sim, i, sim->nb_j[e], 0, n, &L) >= 0;
+}
+
 /* Whether grain i has an open neighbour-list entry that now overlaps. */
 static int grain_touches(const sand_sim *sim, size_t i)
 {
-    for (size_t e = sim->nb_start[i]; e < sim->nb_start[i + 1]; e++) {
-        if (sim->nb_c[e] >= 0) continue;
-        double L, n[3];
-        if (pair_geometry(sim, i, sim->nb_j[e], 0, n, &L) >= 0) return 1;
-    }
+    for (size_t e = sim->nb_start[i]; e < sim->nb_start[i + 1]; e++)
+        if (entry_touches(sim, i, e)) return 1;
     return 0;
 }
 
@@ -438,7 +467,17 @@ static int contacts_scan(sand_sim *sim, int initial)
     size_t n = sim->n;
     if (sand_grow((void **)&sim->scan, &sim->capscan, n + 1, 1)) return SAND_ENOMEM;
     unsigned char *touch = sim->scan;
-    SIM_FOR(sim, n, i, { touch[i] = (unsigned char)grain_touches(sim, i); });
+    if (!initial && sim->open_valid && !sim->scan_all && sim->nopen <= n / 4) {
+        /* few open entries (a tree-like aggregate): those alone, not
+         * every grain's list (a tenth of a PCA step at 10^5 grains) */
+        sim->open_scans++;
+        memset(touch, 0, n);
+        for (size_t q = 0; q < sim->nopen; q++) {
+            size_t i = sim->open[q][0];
+            if (!touch[i]) touch[i] = (unsigned char)entry_touches(sim, i, sim->open[q][1]);
+        }
+    } else
+        SIM_FOR(sim, n, i, { touch[i] = (unsigned char)grain_touches(sim, i); });
     for (size_t i = 0, w = 0; i < n || w < sim->nw;) {
         int wall = i >= n;
         if (!wall && !touch[i]) { i++; continue; }

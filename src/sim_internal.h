@@ -223,6 +223,14 @@ struct sand_sim {
     size_t *nb_j;
     long *nb_c;
     size_t nb_n, nb_cap;
+    /* the grain-pair entries open (no contact) at the build, and those
+     * opened by breaks since, as (grain, entry): what the scan must test
+     * (sim_contact.c); open_valid 0: test every grain's list */
+    size_t (*open)[2];
+    size_t nopen, open_cap;
+    int open_valid;
+    int scan_all;            /* test every list whatever (tests/test-scan-open.c) ... */
+    uint64_t open_scans;     /* ... and the scans the open entries alone served */
     /* wall neighbour list: per wall, sorted grain indices */
     size_t *wnb_start;   /* [nw + 1] */
     size_t *wnb_i;
@@ -403,6 +411,12 @@ SAND_INTERNAL int sand_fixes_apply(sand_sim *sim);       /* event energy correct
  * is yet to be done (the evaluation does it as it reads each contact;
  * before the neighbour build reorders the grains, all at once). */
 SAND_INTERNAL void sand_contacts_turn(sand_sim *sim);
+/* The grain lists' open entries (no contact), which the scan tests until
+ * the next build (at a build, and once the contacts at t = 0 are made);
+ * entry e of grain i's list opened by a break. Out of memory: the scan
+ * tests every list. */
+SAND_INTERNAL void sand_open_collect(sand_sim *sim);
+SAND_INTERNAL void sand_open_push(sand_sim *sim, size_t i, size_t e);
 
 /* sim_cells.c */
 SAND_INTERNAL int sand_cells_build(sand_sim *sim);       /* neighbour lists, now */

@@ -169,6 +169,7 @@ int sand_sim_prepare(sand_sim *s)
         return sand_error(SAND_ENOMEM, "out of memory (neighbour lists)");
     if ((rc = sand_cells_build(s))) return rc;
     if ((rc = sand_contacts_initial(s))) return rc;
+    sand_open_collect(s);   /* the entries the contacts at t = 0 took are not open */
     s->prepared = 1;
     if ((rc = sand_integrate_forces(s))) return rc;
     s->nfix = 0;

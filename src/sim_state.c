@@ -82,6 +82,7 @@ int sand_sim_state_io(sand_sim *s, sand_ckpt *k)
         (rc = SAND_CKN(k, s->wnb_i, s->wnb_n)) || (rc = SAND_CKN(k, s->wnb_c, s->wnb_n)) ||
         (rc = SAND_CKN(k, s->x_built, n)) || (rc = SAND_CKN(k, s->xw_built, nw)))
         return rc;
+    if (k->reading) sand_open_collect(s);   /* the scan's open entries, of the lists read */
     /* The samplers' next times (the observers themselves are the caller's). */
     for (size_t o = 0; o < s->nobs; o++)
         if ((rc = sand_ckpt_same(k, "interval", &s->obs[o].interval, sizeof s->obs[o].interval, 1,

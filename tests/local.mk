@@ -55,6 +55,11 @@ check_PROGRAMS += tests/test-fused
 tests_test_fused_LDADD = $(TAP_LDADD)
 tests_test_fused_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-fused
+# The scan of the open neighbour entries alone against every list's (issue 12).
+check_PROGRAMS += tests/test-scan-open
+tests_test_scan_open_LDADD = $(TAP_LDADD)
+tests_test_scan_open_LDFLAGS = $(TAP_STATIC)
+TESTS += tests/test-scan-open
 # The compression observer's hull, with the points that cannot be its
 # vertices dropped first (issue 12).
 check_PROGRAMS += tests/test-hull2d
