@@ -42,6 +42,16 @@ static inline int sand_slip_beyond(const double s[3], double lim, double R)
     return s[0] * s[0] + s[1] * s[1] + s[2] * s[2] > l * l;
 }
 
+/* Whether the step from delta_prev to delta is near touch: its change
+ * exceeds the smaller overlap (sim_normal.c). The smaller by a comparison,
+ * not fmin (a libm call per contact here): the same answer for every
+ * input, NaN included (a NaN change compares false either way). */
+static inline int sand_near_touch(double delta_prev, double delta)
+{
+    double lo = delta < delta_prev ? delta : delta_prev;
+    return lo < fabs(delta - delta_prev);
+}
+
 /* The tangential state of one contact at one evaluation (sim_springs.c). */
 typedef struct sim_tangent {
     double ri, rj, L;    /* radii, distance of the centres */

@@ -88,7 +88,7 @@ static inline void virial_add(sand_sim *sim, const sim_contact *c, const sim_cev
 
 /* The force of contact c on its bodies at once (the one-thread path):
  * f on j, -f on i, and the torques. */
-static void apply(sand_sim *sim, const sim_contact *c, const sim_ceval *e)
+static inline void apply(sand_sim *sim, const sim_contact *c, const sim_ceval *e)
 {
     virial_add(sim, c, e);
     sand_grain *gi = &sim->g[c->i];
@@ -635,7 +635,7 @@ static inline int eval_fused(const sand_sim *sim, sim_contact *c, const sim_pre 
     sand_contact *q = &c->pub;
     double delta = g->delta, delta_prev = c->delta_prev, y = g->y;
     if (q->j_is_wall || !(y > 0) || delta < -p->delta_c) return 0;
-    if (sim->rule->exact_steps && fmin(delta, delta_prev) < fabs(delta - delta_prev)) return 0;
+    if (sim->rule->exact_steps && sand_near_touch(delta_prev, delta)) return 0;   /* normal_exact's */
     const sand_grain *gi = &sim->g[c->i], *gj = &sim->g[c->j];
     const double *n = g->n;
 

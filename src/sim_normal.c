@@ -275,10 +275,7 @@ static double normal_pot_break(const sim_contact *c) { return c->pc->E_hyst; }
  * h = |d delta|. The touch fix makes the entering step exact; without the
  * same on the way out a fast impact gained up to 1 % (e = 1.009 at
  * 100 m/s). So such a step is made exact too. */
-static int normal_exact(double delta_prev, double delta)
-{
-    return fmin(delta, delta_prev) < fabs(delta - delta_prev);
-}
+static int normal_exact(double delta_prev, double delta) { return sand_near_touch(delta_prev, delta); }
 
 const sim_channel sand_channel_normal = {
     .info = {.name = "normal", .bit = SAND_CH_NORMAL,
