@@ -339,10 +339,18 @@ static inline void sim_kick_grain(sand_grain *g, const double *a_t, const double
 
 /* The minimum image of a separation d along axis k: on a periodic axis
  * the nearest of d + m L (the box is at least twice the longest cutoff,
- * so a pair in reach has one image in reach). */
+ * so a pair in reach has one image in reach), m = nearbyint(d / L). For
+ * |d / L| < 2^51 m is rounded by adding and taking away 1.5 2^52 (the same
+ * integer, ties to even: nearbyint is a libm call per axis per contact
+ * without SSE4.1), and where m is 0 the image is d + 0 (what d - L m
+ * gives, -0 included): the same bits as with nearbyint for every d. */
 static inline double sim_image(const sand_sim *sim, int k, double d)
 {
-    return sim->periodic >> k & 1 ? d - sim->box_L[k] * nearbyint(d / sim->box_L[k]) : d;
+    if (!(sim->periodic >> k & 1)) return d;
+    double L = sim->box_L[k], q = d / L;
+    if (!(fabs(q) < 0x1p51)) return d - L * nearbyint(q);
+    double m = (q + 0x1.8p52) - 0x1.8p52;
+    return m == 0 ? d + 0.0 : d - L * m;
 }
 
 /* The two bodies of a contact: j is a wall when `wall`. */

@@ -55,6 +55,11 @@ check_PROGRAMS += tests/test-fused
 tests_test_fused_LDADD = $(TAP_LDADD)
 tests_test_fused_LDFLAGS = $(TAP_STATIC)
 TESTS += tests/test-fused
+# The minimum image without nearbyint, against it (issue 12).
+check_PROGRAMS += tests/test-image
+tests_test_image_LDADD = $(TAP_LDADD)
+tests_test_image_LDFLAGS = $(TAP_STATIC)
+TESTS += tests/test-image
 # The scan of the open neighbour entries alone against every list's (issue 12).
 check_PROGRAMS += tests/test-scan-open
 tests_test_scan_open_LDADD = $(TAP_LDADD)
