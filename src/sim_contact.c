@@ -580,8 +580,8 @@ static inline int fused_on(const sand_sim *sim)
 /* The fused evaluation's last part, where no spring slipped: the springs'
  * state t kept, their forces (roll_force, slide_force, twist_force), and
  * the damping's loss over the drift from delta_prev (eval_end). */
-static inline void fused_finish(const sand_sim *sim, sim_contact *c, const sim_tangent *t, double delta_prev,
-                                double fd_prev, sim_ceval *e, sim_cflag *fl)
+static inline void fused_finish(const sand_sim *sim, sim_contact *restrict c, const sim_tangent *restrict t,
+                                double delta_prev, double fd_prev, sim_ceval *restrict e, sim_cflag *restrict fl)
 {
     const sand_pair *p = &c->pc->p;
     sand_contact *q = &c->pub;
@@ -627,8 +627,8 @@ static inline void fused_finish(const sand_sim *sim, sim_contact *c, const sim_t
  * 2: a spring is beyond its limit, the normal forces are in e and the
  * springs' state as the drift left it in s (t and pre), for the rows'
  * slips, losses and forces. */
-static inline int eval_fused(const sand_sim *sim, sim_contact *c, const sim_pre *g, sim_ceval *e, sim_cflag *fl,
-                             eval_state *s)
+static inline int eval_fused(const sand_sim *sim, sim_contact *restrict c, const sim_pre *restrict g,
+                             sim_ceval *restrict e, sim_cflag *restrict fl, eval_state *restrict s)
 {
     const sim_pairc *pc = c->pc;
     const sand_pair *p = &pc->p;
@@ -732,11 +732,19 @@ static void contacts_eval(const sand_sim *sim, size_t k, size_t m, sim_ceval *e,
 
 /* The serial part of contact k's evaluation e, in the contacts' order:
  * broken (then *broke = 1: the last contact is now k), or its slips,
- * losses and fix taken. */
-static int contact_settle(sand_sim *sim, size_t k, const sim_ceval *e, const sim_cflag *fl, int *broke)
+ * losses and fix taken; most contacts have none of them (inline: a call
+ * per contact was 4 % of a PCA step). */
+static int contact_settle_rest(sand_sim *sim, size_t k, const sim_ceval *e, const sim_cflag *fl);
+static inline int contact_settle(sand_sim *sim, size_t k, const sim_ceval *e, const sim_cflag *fl, int *broke)
+{
+    *broke = fl->broken;
+    if (!(fl->broken | fl->exact) && !fl->slipped && sim->n_dnorm <= 1) return SAND_OK;
+    return contact_settle_rest(sim, k, e, fl);
+}
+
+static int contact_settle_rest(sand_sim *sim, size_t k, const sim_ceval *e, const sim_cflag *fl)
 {
     int rc;
-    *broke = fl->broken;
     if (fl->broken) return contact_break(sim, k, e->delta, e->n);
     sim_contact *c = &sim->c[k];
     if (fl->slipped && (rc = contact_take(sim, c, e, fl->slipped))) return rc;
