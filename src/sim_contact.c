@@ -693,7 +693,7 @@ static inline int eval_fused(const sand_sim *sim, sim_contact *restrict c, const
 /* Existing contacts k .. k + m - 1 (m <= 4, their geometry in sim->pre)
  * evaluated into e[0 .. m), fl[0 .. m), each touching only itself and its
  * record; their rolling slips side by side (sand_springs_roll4). */
-static void contacts_eval(const sand_sim *sim, size_t k, size_t m, sim_ceval *e, sim_cflag *fl)
+SIM_CLONES static void contacts_eval(const sand_sim *sim, size_t k, size_t m, sim_ceval *e, sim_cflag *fl)
 {
     eval_state s[4];
     sim_contact *cs[4] = {0};
@@ -793,7 +793,7 @@ void sand_contacts_turn(sand_sim *sim)
 
 /* The geometry now of contacts k .. k + m - 1 (m <= SAND_ROOT_LANES), and
  * their JKR roots (sim->pre), found side by side. */
-static void contacts_geometry(const sand_sim *sim, size_t k, size_t m)
+SIM_CLONES static void contacts_geometry(const sand_sim *sim, size_t k, size_t m)
 {
     if (sim->turn_pending) contacts_turn(sim, k, m);
     for (size_t l = 0; l < m; l++) {

@@ -85,6 +85,17 @@ typedef struct sim_cflag {
  * of four contacts before the block is evaluated (sim_contact.c): the
  * Newton steps of four contacts side by side overlap their divisions, for
  * which one contact's chain of steps waits (23 % of the paper-size cake). */
+/* The contacts' evaluation built twice, for the baseline and for AVX2,
+ * the one the processor has chosen when the library loads (an ifunc):
+ * the same operations, and no FMA (not enabled: a fused multiply-add
+ * rounds once), so the same bits; on issue 12's machine 4-5 % of a step
+ * faster (the three-operand forms copy fewer registers). */
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__gnu_linux__) && defined(__ELF__)
+#define SIM_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SIM_CLONES
+#endif
+
 /* The roots are found SAND_ROOT_LANES contacts at a time (sim_normal.c),
  * in the scalar lanes (any build), SSE2's or, chosen at run time, AVX2's. */
 #define SAND_ROOT_LANES 8

@@ -93,6 +93,10 @@ AM_TESTS_ENVIRONMENT += OMP_WAIT_POLICY=passive; export OMP_WAIT_POLICY;
 TESTS += tests/test-threads.sh
 EXTRA_DIST += tests/test-threads.sh
 AM_TESTS_ENVIRONMENT += OPENMP_CFLAGS='$(OPENMP_CFLAGS)'; export OPENMP_CFLAGS;
+# No fused multiply-add in the library: its AVX2 and baseline kernels the
+# same bits (issue 12).
+TESTS += tests/test-no-fma.sh
+EXTRA_DIST += tests/test-no-fma.sh
 # Symbol hygiene and layers of the libraries (nm, readelf, tsort).
 TESTS += tests/test-symbols.sh
 EXTRA_DIST += tests/test-symbols.sh
