@@ -627,7 +627,7 @@ static inline void fused_finish(const sand_sim *sim, sim_contact *restrict c, co
  * 2: a spring is beyond its limit, the normal forces are in e and the
  * springs' state as the drift left it in s (t and pre), for the rows'
  * slips, losses and forces. */
-static inline int eval_fused(const sand_sim *sim, sim_contact *restrict c, const sim_pre *restrict g,
+SIM_INLINE int eval_fused(const sand_sim *sim, sim_contact *restrict c, const sim_pre *restrict g,
                              sim_ceval *restrict e, sim_cflag *restrict fl, eval_state *restrict s)
 {
     const sim_pairc *pc = c->pc;
@@ -762,7 +762,7 @@ static int contact_settle_rest(sand_sim *sim, size_t k, const sim_ceval *e, cons
  * their pointers turned by their grains' matrices (W07; walls do not
  * turn), and their twisting angles by the relative spin about the normal
  * of their last evaluation. */
-static void contacts_turn(const sand_sim *sim, size_t k, size_t m)
+SIM_INLINE void contacts_turn(const sand_sim *sim, size_t k, size_t m)
 {
     const double (*A)[9] = (sim->state & SIM_STATE_POINTERS) ? (const double (*)[9])sim->rot : NULL;
     int twist = (sim->state & SIM_STATE_TWIST) != 0;

@@ -95,6 +95,14 @@ typedef struct sim_cflag {
 #else
 #define SIM_CLONES
 #endif
+/* A kernel the clones take in whole (inlined into each: called from two,
+ * the compiler no longer did so by itself, and the AVX2 clone then ran
+ * the baseline's code for most of its work). */
+#if defined(__GNUC__)
+#define SIM_INLINE static inline __attribute__((always_inline))
+#else
+#define SIM_INLINE static inline
+#endif
 
 /* The roots are found SAND_ROOT_LANES contacts at a time (sim_normal.c),
  * in the scalar lanes (any build), SSE2's or, chosen at run time, AVX2's. */
