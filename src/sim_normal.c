@@ -78,9 +78,11 @@ static double jkr_radius_warm(const sand_pair *p, double delta, double *y_io)
 /* The Newton steps of jkr_radius_warm in SAND_ROOT_LANES lanes (a lane
  * that has ended keeps its y; done: ended by the test, not by a
  * fall-back). */
-static inline void lanes_scalar(double y[SAND_ROOT_LANES], const double w[SAND_ROOT_LANES],
+static inline void lanes_scalar(double y[SAND_ROOT_LANES], const double wnd[2 * SAND_ROOT_LANES],
                                 int live[SAND_ROOT_LANES], int done[SAND_ROOT_LANES])
 {
+    double w[SAND_ROOT_LANES];
+    for (int l = 0; l < SAND_ROOT_LANES; l++) w[l] = wnd[l] / wnd[SAND_ROOT_LANES + l];
     int any = 0;
     for (int l = 0; l < SAND_ROOT_LANES; l++) any |= live[l];
     for (int it = 0; it < JKR_ITER && any; it++) {
@@ -103,7 +105,7 @@ static inline void lanes_scalar(double y[SAND_ROOT_LANES], const double w[SAND_R
  * (the roots were a fifth of a dense aggregate's step). Eight lanes, four
  * chains of Newton steps side by side: each step waits on its division,
  * and four lanes left the core idle for most of it (bench/PROFILE.md). */
-static inline void lanes_sse2(double y[SAND_ROOT_LANES], const double w[SAND_ROOT_LANES],
+static inline void lanes_sse2(double y[SAND_ROOT_LANES], const double w[2 * SAND_ROOT_LANES],
                               const int live[SAND_ROOT_LANES], int done[SAND_ROOT_LANES])
 {
     enum { NR = SAND_ROOT_LANES / 2 };
@@ -113,7 +115,7 @@ static inline void lanes_sse2(double y[SAND_ROOT_LANES], const double w[SAND_ROO
     int any = 0;
     for (int h = 0; h < NR; h++) {
         Y[h] = _mm_loadu_pd(y + 2 * h);
-        W[h] = _mm_loadu_pd(w + 2 * h);
+        W[h] = _mm_div_pd(_mm_loadu_pd(w + 2 * h), _mm_loadu_pd(w + SAND_ROOT_LANES + 2 * h));
         LIVE[h] = _mm_castsi128_pd(_mm_set_epi64x(-(long long)live[2 * h + 1], -(long long)live[2 * h]));
         DONE[h] = _mm_setzero_pd();
         any |= live[2 * h] | live[2 * h + 1];
@@ -148,7 +150,7 @@ static inline void lanes_sse2(double y[SAND_ROOT_LANES], const double w[SAND_ROO
  * run time, sand_sim_alloc): the same operations, without FMA (not
  * enabled here: a fused multiply-add rounds once, not twice), so the
  * same bits as the SSE2 and scalar lanes (tests/test-jkr-roots.c). */
-__attribute__((target("avx2"))) static void lanes_avx2(double y[SAND_ROOT_LANES], const double w[SAND_ROOT_LANES],
+__attribute__((target("avx2"))) static void lanes_avx2(double y[SAND_ROOT_LANES], const double w[2 * SAND_ROOT_LANES],
                                                        const int live[SAND_ROOT_LANES], int done[SAND_ROOT_LANES])
 {
     enum { NR = SAND_ROOT_LANES / 4 };
@@ -160,7 +162,7 @@ __attribute__((target("avx2"))) static void lanes_avx2(double y[SAND_ROOT_LANES]
     for (int h = 0; h < NR; h++) {
         const int *lv = live + 4 * h;
         Y[h] = _mm256_loadu_pd(y + 4 * h);
-        W[h] = _mm256_loadu_pd(w + 4 * h);
+        W[h] = _mm256_div_pd(_mm256_loadu_pd(w + 4 * h), _mm256_loadu_pd(w + SAND_ROOT_LANES + 4 * h));
         LIVE[h] = _mm256_castsi256_pd(
             _mm256_set_epi64x(-(long long)lv[3], -(long long)lv[2], -(long long)lv[1], -(long long)lv[0]));
         DONE[h] = _mm256_setzero_pd();
@@ -207,16 +209,22 @@ int sand_root_lanes_best(void)
  * would fall back is left to it (y = 0). */
 static inline int roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m, int lanes)
 {
-    double y[SAND_ROOT_LANES], w[SAND_ROOT_LANES] = {0};
+    /* w[l] / w[SAND_ROOT_LANES + l]: jkr_w's quotient, taken in the lanes */
+    double y[SAND_ROOT_LANES], w[2 * SAND_ROOT_LANES];
     int live[SAND_ROOT_LANES] = {0}, done[SAND_ROOT_LANES] = {0};
-    for (int l = 0; l < SAND_ROOT_LANES; l++) y[l] = 1.0;
+    for (int l = 0; l < SAND_ROOT_LANES; l++) {
+        y[l] = 1.0;
+        w[l] = 0.0;
+        w[SAND_ROOT_LANES + l] = 1.0;
+    }
     for (size_t l = 0; l < m; l++) {
         const sim_contact *c = &sim->c[k + l];
         const sand_pair *p = &c->pc->p;
         pre[k + l].y = 0.0;
         if (!(c->y > 0) || pre[k + l].delta < -p->delta_c) continue;
         y[l] = c->y;
-        w[l] = jkr_w(p, pre[k + l].delta);
+        w[l] = pre[k + l].delta * p->R;   /* jkr_w's operations */
+        w[SAND_ROOT_LANES + l] = p->a0 * p->a0;
         live[l] = 1;
     }
     switch (lanes) {
