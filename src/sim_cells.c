@@ -408,7 +408,7 @@ int sand_cells_build(sand_sim *sim)
             return sand_error(SAND_EUNSTABLE, "contact %zu-%zu moved out of the neighbour list in one step "
                               "(t = %g s): %s", sim->c[k].pub.i, sim->c[k].pub.j, sim->t,
                               sand_step_advice(sim, fix, sizeof fix));
-    sand_open_collect(sim);
+    if (sim->prepared) sand_open_collect(sim);   /* at prepare: once the contacts at t = 0 are made */
     return SAND_OK;
 }
 

@@ -80,11 +80,6 @@ typedef struct sim_cflag {
     unsigned char fused;         /* evaluated by the fused evaluation (sim_contact.c) */
 } sim_cflag;
 
-/* A contact's geometry at this step's evaluation, and the JKR root y of
- * PD08 eq. 15 there (0: left to the normal channel). Found for each block
- * of four contacts before the block is evaluated (sim_contact.c): the
- * Newton steps of four contacts side by side overlap their divisions, for
- * which one contact's chain of steps waits (23 % of the paper-size cake). */
 /* The contacts' evaluation built twice, for the baseline and for AVX2,
  * the one the processor has chosen when the library loads (an ifunc):
  * the same operations, and no FMA (not enabled: a fused multiply-add
@@ -109,6 +104,12 @@ typedef struct sim_cflag {
 #define SAND_ROOT_LANES 8
 enum { SAND_LANES_SCALAR, SAND_LANES_SSE2, SAND_LANES_AVX2 };
 
+/* A contact's geometry at this step's evaluation, and the JKR root y of
+ * PD08 eq. 15 there (0: left to the normal channel). Found for each block
+ * of SAND_ROOT_LANES contacts before the block is evaluated
+ * (sim_contact.c): the Newton steps of several contacts side by side
+ * overlap their divisions, for which one contact's chain of steps waits
+ * (23 % of the paper-size cake). */
 typedef struct sim_pre {
     double n[3], delta, L;   /* pair_geometry's unit normal, overlap, distance */
     double y;                /* sqrt(a/a0) at delta, as the normal channel finds it */

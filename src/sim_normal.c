@@ -39,8 +39,11 @@ static inline double jkr_step(double y, double w, double *dg)
     return (y3 * y - 2.0 / 3.0 * y - w) / *dg;
 }
 
-/* w = delta R / a0^2 of g(y) = y^4 - 2y/3 - w */
-static inline double jkr_w(const sand_pair *p, double delta) { return delta * p->R / (p->a0 * p->a0); }
+/* w = delta R / a0^2 of g(y) = y^4 - 2y/3 - w, as its numerator over its
+ * denominator (the lanes take the quotient four at a time) */
+static inline double jkr_w_num(const sand_pair *p, double delta) { return delta * p->R; }
+static inline double jkr_w_den(const sand_pair *p) { return p->a0 * p->a0; }
+static inline double jkr_w(const sand_pair *p, double delta) { return jkr_w_num(p, delta) / jkr_w_den(p); }
 
 /* The contact radius on the stable JKR branch, warm-started from the
  * contact's previous y = sqrt(a/a0): Newton on PD08 eq. 15 written as
@@ -223,8 +226,8 @@ static inline int roots(const sand_sim *sim, sim_pre *pre, size_t k, size_t m, i
         pre[k + l].y = 0.0;
         if (!(c->y > 0) || pre[k + l].delta < -p->delta_c) continue;
         y[l] = c->y;
-        w[l] = pre[k + l].delta * p->R;   /* jkr_w's operations */
-        w[SAND_ROOT_LANES + l] = p->a0 * p->a0;
+        w[l] = jkr_w_num(p, pre[k + l].delta);
+        w[SAND_ROOT_LANES + l] = jkr_w_den(p);
         live[l] = 1;
     }
     switch (lanes) {
